@@ -1,0 +1,24 @@
+configure_file(include/dosator/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/dosator/version.hpp @ONLY)
+
+add_library(dosator_engine STATIC
+  src/parameters.cpp
+  src/contact_parameters.cpp
+  src/particles.cpp
+  src/neighbour_list.cpp
+  src/simulation.cpp
+  src/timestep.cpp
+  src/walls.cpp
+  src/packing.cpp
+  src/config.cpp
+  src/contact_case.cpp
+  src/contact_runner.cpp
+)
+target_include_directories(dosator_engine PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(dosator_engine SYSTEM PUBLIC ${CLI11_INCLUDE_DIR})
+target_link_libraries(dosator_engine PUBLIC OpenMP::OpenMP_CXX PkgConfig::TOMLPP dosator_fp
+                      PRIVATE dosator_warnings)
+
+add_executable(dosator app/main.cpp)
+target_link_libraries(dosator PRIVATE dosator_engine dosator_warnings)
+
+add_subdirectory(tests)

@@ -1,0 +1,50 @@
+// TOML configuration reading with strict validation: every key read is recorded, and finish() rejects
+// any key that was not read, by name. Errors name the file, the key and the value.
+#pragma once
+#include <filesystem>
+#include <functional>
+#include <ostream>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <toml++/toml.h>
+
+namespace dosator {
+
+class ConfigReader {
+public:
+  // Parses `file` (InputError on a syntax error, with line and column) and applies "key=value" overrides.
+  ConfigReader(const std::filesystem::path& file, const std::vector<std::string>& overrides);
+  ConfigReader(toml::table table, std::string source);
+
+  double number(std::string_view key, double fallback);
+  long integer(std::string_view key, long fallback);
+  bool boolean(std::string_view key, bool fallback);
+  std::string string(std::string_view key, std::string_view fallback);
+  // A string that must be one of `choices`.
+  std::string choice(std::string_view key, std::string_view fallback, const std::vector<std::string>& choices);
+  bool has(std::string_view key) const;
+
+  // Throws InputError listing every key present in the file that was never read.
+  void finish() const;
+
+  const std::string& source() const { return source_; }
+  // "file: key = value: why" for errors raised by callers after reading a value.
+  [[noreturn]] void fail(std::string_view key, std::string_view why) const;
+  // Context prefix for parameter validation messages: "file: [table]".
+  std::string context(std::string_view table) const;
+
+private:
+  const toml::node* lookup(std::string_view key);
+  toml::table table_;
+  std::string source_;
+  std::set<std::string> used_;
+};
+
+// Writes a file atomically: the content goes to a temporary file in the same folder, then is renamed
+// over `path`, so a reader never sees a half-written file. Throws std::runtime_error on I/O failure.
+void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write);
+
+} // namespace dosator

@@ -1,0 +1,43 @@
+// What a contact kernel sees of a pair: geometry, effective properties and relative velocity.
+// Sign conventions (used everywhere, documented in docs/conventions.md):
+//  - `normal` is the unit vector from the partner (particle j or the wall) towards particle i;
+//  - `overlap` delta_n = R_i + R_j - |x_i - x_j| (Eq. 2), or R_i - distance for a wall; > 0 in contact;
+//  - `relative_velocity` is the velocity of i's contact point minus the partner's, so
+//    v_n = relative_velocity . normal is negative while the pair approaches;
+//  - the returned force acts on i; the partner receives its negative (Newton's third law).
+#pragma once
+#include "dosator/vec3.hpp"
+
+#include <cstdint>
+
+namespace dosator {
+
+struct PairKinematics {
+  Vec3 normal;
+  double overlap = 0.0;            // delta_n [m]
+  Vec3 relative_velocity;          // [m/s]
+  double effective_radius = 0.0;   // R_eff [m], Eq. 7 (R_wall = infinity: R_eff = R_i)
+  double effective_mass = 0.0;     // m_eff [kg], Eq. 8 (wall: m_eff = m_i)
+};
+
+// State a contact carries from step to step. Zero-initialised = a fresh contact.
+struct ContactHistory {
+  Vec3 spring;             // tangential spring delta_t [m], in the current tangent plane
+  double delta_max = 0.0;  // Luding: largest overlap so far (NOTES item 3) [m]
+  std::uint8_t sliding = 0; // Luding `hold` slip variant: 1 while the spring is held at the dynamic level
+};
+
+struct ContactForce {
+  Vec3 force;              // total contact force on i [N]
+  Vec3 tangential;         // its tangential part [N] (the torque on i is -a_i n x tangential)
+  double normal_force = 0; // signed normal force on i along `normal` [N], > 0 repulsive
+};
+
+// Relative velocity of i's contact point with respect to j's for lever arms a_i, a_j (the radii):
+// v_i - v_j - (a_i w_i + a_j w_j) x n, with n from j to i. For a wall a_j = 0 and v_j the wall velocity.
+inline Vec3 contact_relative_velocity(const Vec3& v_i, const Vec3& w_i, double a_i, const Vec3& v_j,
+                                      const Vec3& w_j, double a_j, const Vec3& n) {
+  return v_i - v_j - cross(a_i * w_i + a_j * w_j, n);
+}
+
+} // namespace dosator

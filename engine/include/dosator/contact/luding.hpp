@@ -1,0 +1,67 @@
+// Luding elasto-plastic adhesive normal sub-model (thesis Eq. 16-23 with the LIGGGHTS semantics of
+// NOTES items 3-4, which the thesis ran; Eq. 19 as printed is wrong beyond the plastic flow limit).
+#pragma once
+#include "dosator/contact/kinematics.hpp"
+#include "dosator/contact/tangential.hpp"
+#include "dosator/parameters.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace dosator {
+
+struct LudingPairParameters {
+  double k1 = 0, k2max = 0, kc = 0; // [N/m]
+  // delta*_max = plastic_limit_factor R_eff = k2max/(k2max-k1) phi_f 2 R_eff (Eq. 17); +inf when k2max = k1
+  double plastic_limit_factor = 0;
+  double f0 = 0;                   // [N]
+  double damping_factor = 0;       // gamma_n = damping_factor sqrt(m_eff) = sqrt(4 m_eff k1/(1+(pi/ln e)^2)), Eq. 20
+  double mu_s = 0, mu_d = 0;
+  double tangential_stiffness = 0; // k_t = f_k k1 (Eq. 22) [N/m]
+  double f_gamma = 0;              // gamma_t = f_gamma gamma_n (Eq. 23)
+  SlipVariant slip_variant = SlipVariant::liggghts;
+};
+
+// Wall partners carry their own table (used as is); two particles of different materials get the
+// arithmetic mean of each parameter so that the pair is symmetric.
+LudingPairParameters mix_luding(const LudingParameters& a, const LudingParameters& b, bool partner_is_wall);
+
+struct LudingNormal {
+  using Parameters = LudingPairParameters;
+  static double evaluate(const PairKinematics& k, double normal_velocity, const Parameters& p,
+                         ContactHistory& h, TangentialInput& tangential) {
+    const double delta = k.overlap;
+    const double plastic_limit = p.plastic_limit_factor * k.effective_radius; // delta*_max, Eq. 17
+    double delta_max = std::max(h.delta_max, delta);
+    double k2;
+    double f;
+    if (delta_max >= plastic_limit) {
+      // Beyond the plastic flow limit: load and unload on the k2max line through (delta*_max, k1 delta*_max).
+      k2 = p.k2max;
+      f = k2 * (delta - plastic_limit) + p.k1 * plastic_limit;
+    } else {
+      k2 = p.k1 + (p.k2max - p.k1) * (delta_max / plastic_limit); // Eq. 18
+      f = std::min(p.k1 * delta, k2 * (delta - delta_max) + p.k1 * delta_max); // Eq. 19, first two cases
+    }
+    if (f <= -p.kc * delta) {
+      // Cohesive branch (Eq. 19, third case). Moving delta_max so that the k2 line through it meets this
+      // point makes a later reload leave the cohesive line continuously (NOTES item 3).
+      f = -p.kc * delta;
+      if (k2 > p.k1) delta_max = (k2 + p.kc) / (k2 - p.k1) * delta;
+    }
+    h.delta_max = delta_max;
+    const double gamma_n = p.damping_factor * std::sqrt(k.effective_mass);
+    const double fn = f - gamma_n * normal_velocity + p.f0;
+    tangential.stiffness = p.tangential_stiffness;
+    tangential.damping = p.f_gamma * gamma_n;
+    tangential.mu_static = p.mu_s;
+    tangential.mu_dynamic = p.mu_d;
+    tangential.coulomb_force = std::fabs(fn + p.kc * delta - p.f0); // Eq. 21
+    tangential.variant = p.slip_variant;
+    return fn;
+  }
+};
+
+} // namespace dosator

@@ -1,0 +1,95 @@
+// The DEM simulation: particles, box, walls, contact law, neighbour list and the velocity-Verlet step.
+// Process code (bed, dosator, measurements) lives outside and drives this class.
+#pragma once
+#include "dosator/box.hpp"
+#include "dosator/contact/contact_law.hpp"
+#include "dosator/neighbour_list.hpp"
+#include "dosator/parameters.hpp"
+#include "dosator/particles.hpp"
+#include "dosator/walls.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace dosator {
+
+struct Material {
+  HertzParameters hertz;
+  LudingParameters luding;
+  double density = 1539.0; // [kg/m^3] Lactohale 100 (thesis 3.2.3)
+};
+
+struct SimulationSettings {
+  ContactModelKind model = ContactModelKind::luding;
+  double dt = 1e-7;          // [s]
+  Vec3 gravity{0, 0, -9.81}; // [m/s^2]
+  // Linear drag a = -drag_rate v [1/s]; drag_rate = |g| / v_terminal gives terminal velocity v_terminal
+  // (the bed settling of thesis 2.4.1). 0 = no drag.
+  double drag_rate = 0.0;
+  double skin = 0.0;         // Verlet skin [m]; 0 picks 0.2 of the smallest radius... see Simulation()
+  int threads = 0;           // 0 = OpenMP default
+};
+
+class Simulation {
+public:
+  Simulation(const Box& box, const SimulationSettings& settings, std::vector<Material> materials);
+
+  Particles& particles() { return particles_; }
+  const Particles& particles() const { return particles_; }
+  const Box& box() const { return box_; }
+  const SimulationSettings& settings() const { return settings_; }
+  const std::vector<Material>& materials() const { return materials_; }
+  const NeighbourList& neighbour_list() const { return list_; }
+
+  // Takes ownership; returns the wall index.
+  std::size_t add_wall(std::unique_ptr<Wall> wall);
+  std::size_t wall_count() const { return walls_.size(); }
+  const Wall& wall(std::size_t w) const { return *walls_[w]; }
+  // Total force exerted by the particles on wall w during the last force evaluation [N].
+  const Vec3& wall_force(std::size_t w) const { return wall_force_[w]; }
+  // History of particle i's contact with wall w, slot s.
+  const ContactHistory& wall_history(std::size_t w, int slot, std::size_t i) const;
+
+  // Validates materials, builds the neighbour list and evaluates the initial forces. Called by step()
+  // on first use; call it explicitly after adding particles to read forces at t = 0.
+  void prepare();
+  void step();
+  void run(long steps) {
+    for (long k = 0; k < steps; ++k) step();
+  }
+
+  double time() const { return time_; }
+  long step_count() const { return steps_; }
+  std::size_t contact_count() const { return contact_count_; } // touching pairs + wall contacts
+  double kinetic_energy() const; // translational + rotational [J]
+
+  // Pair history as seen from i (nullptr when not listed); see NeighbourList::find.
+  ContactHistory pair_history(std::size_t i, std::size_t j) const;
+
+private:
+  void rebuild();
+  void compute_forces();
+  template <class Law>
+  void pair_forces(const std::vector<typename Law::Parameters>& table);
+  template <class Law>
+  void wall_forces(const std::vector<typename Law::Parameters>& table);
+
+  Box box_;
+  SimulationSettings settings_;
+  std::vector<Material> materials_;
+  Particles particles_;
+  NeighbourList list_;
+  std::vector<std::unique_ptr<Wall>> walls_;
+  std::vector<std::vector<ContactHistory>> wall_history_; // [wall slot][particle]
+  std::vector<std::size_t> wall_slot_base_;
+  std::vector<Vec3> wall_force_;
+  std::vector<HertzPairParameters> hertz_pairs_, hertz_walls_;   // [m_i * M + m_j]
+  std::vector<LudingPairParameters> luding_pairs_, luding_walls_;
+  std::vector<std::uint32_t> new_to_old_;
+  bool prepared_ = false;
+  double time_ = 0.0;
+  long steps_ = 0;
+  std::size_t contact_count_ = 0;
+};
+
+} // namespace dosator

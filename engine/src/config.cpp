@@ -1,0 +1,180 @@
+#include "dosator/config.hpp"
+
+#include "dosator/error.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace dosator {
+
+namespace {
+
+void set_dotted(toml::table& root, std::string_view key, toml::node&& value, const std::string& source) {
+  toml::table* t = &root;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot_pos = key.find('.', start);
+    const std::string part(key.substr(start, dot_pos == std::string_view::npos ? std::string_view::npos
+                                                                                : dot_pos - start));
+    if (part.empty()) throw InputError(source + ": --set key '" + std::string(key) + "' is malformed");
+    if (dot_pos == std::string_view::npos) {
+      toml::node* existing = t->get(part);
+      if (existing != nullptr && existing->is_table())
+        throw InputError(source + ": --set " + std::string(key) + " would replace a table");
+      t->insert_or_assign(part, std::move(value));
+      return;
+    }
+    toml::node* child = t->get(part);
+    if (child == nullptr) {
+      t->insert(part, toml::table{});
+      child = t->get(part);
+    }
+    if (!child->is_table())
+      throw InputError(source + ": --set key '" + std::string(key) + "': '" + part + "' is not a table");
+    t = child->as_table();
+    start = dot_pos + 1;
+  }
+}
+
+void collect_keys(const toml::table& t, const std::string& prefix, std::vector<std::string>& out) {
+  for (const auto& [k, v] : t) {
+    const std::string name = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const toml::table* sub = v.as_table()) collect_keys(*sub, name, out);
+    else out.push_back(name);
+  }
+}
+
+std::string show(const toml::node& n) {
+  std::ostringstream s;
+  n.visit([&](auto&& v) { s << v; });
+  return s.str();
+}
+
+} // namespace
+
+ConfigReader::ConfigReader(const std::filesystem::path& file, const std::vector<std::string>& overrides)
+    : source_(file.string()) {
+  std::ifstream in(file);
+  if (!in) throw InputError(source_ + ": cannot open the file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  try {
+    table_ = toml::parse(buffer.str(), source_);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << source_ << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
+    throw InputError(msg.str());
+  }
+  for (const std::string& o : overrides) {
+    const std::size_t eq = o.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError(source_ + ": --set '" + o + "' must have the form key=value");
+    const std::string key = o.substr(0, eq), value = o.substr(eq + 1);
+    toml::table parsed;
+    bool ok = true;
+    try {
+      parsed = toml::parse("v = " + value);
+    } catch (const toml::parse_error&) {
+      ok = false;
+    }
+    if (ok && parsed.get("v") != nullptr) {
+      toml::node_view<toml::node> v = parsed["v"];
+      v.visit([&](auto&& x) {
+        using T = std::decay_t<decltype(x)>;
+        set_dotted(table_, key, T(x), source_);
+      });
+    } else {
+      set_dotted(table_, key, toml::value<std::string>(value), source_); // bare words are strings
+    }
+  }
+}
+
+ConfigReader::ConfigReader(toml::table table, std::string source)
+    : table_(std::move(table)), source_(std::move(source)) {}
+
+const toml::node* ConfigReader::lookup(std::string_view key) {
+  used_.insert(std::string(key));
+  return table_.at_path(key).node();
+}
+
+bool ConfigReader::has(std::string_view key) const { return table_.at_path(key).node() != nullptr; }
+
+void ConfigReader::fail(std::string_view key, std::string_view why) const {
+  std::string value = "(missing)";
+  if (const toml::node* n = table_.at_path(key).node()) value = show(*n);
+  throw InputError(source_ + ": " + std::string(key) + " = " + value + ": " + std::string(why));
+}
+
+std::string ConfigReader::context(std::string_view table) const {
+  return source_ + ": [" + std::string(table) + "]";
+}
+
+double ConfigReader::number(std::string_view key, double fallback) {
+  const toml::node* n = lookup(key);
+  if (n == nullptr) return fallback;
+  if (auto v = n->value<double>(); v && (n->is_floating_point() || n->is_integer())) return *v;
+  fail(key, "must be a number");
+}
+
+long ConfigReader::integer(std::string_view key, long fallback) {
+  const toml::node* n = lookup(key);
+  if (n == nullptr) return fallback;
+  if (n->is_integer()) return static_cast<long>(*n->value<std::int64_t>());
+  fail(key, "must be an integer");
+}
+
+bool ConfigReader::boolean(std::string_view key, bool fallback) {
+  const toml::node* n = lookup(key);
+  if (n == nullptr) return fallback;
+  if (n->is_boolean()) return *n->value<bool>();
+  fail(key, "must be true or false");
+}
+
+std::string ConfigReader::string(std::string_view key, std::string_view fallback) {
+  const toml::node* n = lookup(key);
+  if (n == nullptr) return std::string(fallback);
+  if (n->is_string()) return *n->value<std::string>();
+  fail(key, "must be a string");
+}
+
+std::string ConfigReader::choice(std::string_view key, std::string_view fallback,
+                                 const std::vector<std::string>& choices) {
+  const std::string v = string(key, fallback);
+  for (const std::string& c : choices)
+    if (v == c) return v;
+  std::string allowed;
+  for (const std::string& c : choices) allowed += (allowed.empty() ? "\"" : ", \"") + c + "\"";
+  fail(key, "must be one of " + allowed);
+}
+
+void ConfigReader::finish() const {
+  std::vector<std::string> keys;
+  collect_keys(table_, "", keys);
+  std::string unknown;
+  for (const std::string& k : keys)
+    if (used_.count(k) == 0) unknown += (unknown.empty() ? "'" : ", '") + k + "'";
+  if (!unknown.empty()) throw InputError(source_ + ": unknown key(s) " + unknown);
+}
+
+void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
+  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(path.string() + ": cannot open " + tmp.string() + " for writing");
+    write(out);
+    out.flush();
+    if (!out) {
+      std::filesystem::remove(tmp);
+      throw std::runtime_error(path.string() + ": write failed");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp);
+    throw std::runtime_error(path.string() + ": cannot rename the temporary file: " + ec.message());
+  }
+}
+
+} // namespace dosator

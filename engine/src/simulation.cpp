@@ -1,0 +1,268 @@
+#include "dosator/simulation.hpp"
+
+#include "dosator/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <omp.h>
+#include <sstream>
+
+namespace dosator {
+
+Simulation::Simulation(const Box& box, const SimulationSettings& settings, std::vector<Material> materials)
+    : box_(box), settings_(settings), materials_(std::move(materials)) {
+  if (materials_.empty()) throw InputError("simulation: at least one material is required");
+  require_positive(settings_.dt, "simulation", "dt");
+  require_non_negative(settings_.drag_rate, "simulation", "drag_rate");
+  require_non_negative(settings_.skin, "simulation", "skin");
+  for (int a = 0; a < 3; ++a)
+    if (box_.periodic[a] && !(box_.hi[a] > box_.lo[a]))
+      throw InputError(std::string("box: periodic axis ") + "xyz"[a] + " needs hi > lo");
+  if (settings_.threads > 0) omp_set_num_threads(settings_.threads);
+}
+
+std::size_t Simulation::add_wall(std::unique_ptr<Wall> wall) {
+  if (wall->material >= materials_.size())
+    throw InputError("wall '" + wall->name + "': material index " + std::to_string(wall->material) +
+                     " is not defined");
+  walls_.push_back(std::move(wall));
+  wall_force_.emplace_back();
+  prepared_ = false;
+  return walls_.size() - 1;
+}
+
+const ContactHistory& Simulation::wall_history(std::size_t w, int slot, std::size_t i) const {
+  return wall_history_[wall_slot_base_[w] + static_cast<std::size_t>(slot)][i];
+}
+
+ContactHistory Simulation::pair_history(std::size_t i, std::size_t j) const {
+  bool flipped = false;
+  const ContactHistory* h =
+      list_.find(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), flipped);
+  if (h == nullptr) return {};
+  ContactHistory out = *h;
+  if (flipped) out.spring = -out.spring;
+  return out;
+}
+
+void Simulation::prepare() {
+  const std::size_t m = materials_.size();
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::string ctx = "material " + std::to_string(k);
+    require_positive(materials_[k].density, ctx, "density");
+    if (settings_.model == ContactModelKind::hertz) validate(materials_[k].hertz, ctx + " [hertz]");
+    else validate(materials_[k].luding, ctx + " [luding]");
+  }
+  for (std::uint16_t mat : particles_.material)
+    if (mat >= m) throw InputError("particle: material index " + std::to_string(mat) + " is not defined");
+  hertz_pairs_.assign(m * m, {});
+  hertz_walls_.assign(m * m, {});
+  luding_pairs_.assign(m * m, {});
+  luding_walls_.assign(m * m, {});
+  for (std::size_t a = 0; a < m; ++a)
+    for (std::size_t b = 0; b < m; ++b) {
+      const double rho = 0.5 * (materials_[a].density + materials_[b].density);
+      hertz_pairs_[a * m + b] = mix_hertz(materials_[a].hertz, materials_[b].hertz, false, rho);
+      hertz_walls_[a * m + b] = mix_hertz(materials_[a].hertz, materials_[b].hertz, true, materials_[a].density);
+      luding_pairs_[a * m + b] = mix_luding(materials_[a].luding, materials_[b].luding, false);
+      luding_walls_[a * m + b] = mix_luding(materials_[a].luding, materials_[b].luding, true);
+    }
+  if (settings_.skin == 0.0) {
+    // Default skin: a quarter of the smallest radius. Rebuilds then happen about every
+    // (r_min / 8) / (v_max dt) steps, e.g. every ~80 steps at 0.8 m/s, dt = 1e-7 s, r_min = 50 um.
+    double r_min = std::numeric_limits<double>::infinity();
+    for (double r : particles_.radius) r_min = std::min(r_min, r);
+    settings_.skin = std::isfinite(r_min) ? 0.25 * r_min : 0.0;
+  }
+  wall_slot_base_.clear();
+  std::size_t slots = 0;
+  for (const auto& w : walls_) {
+    wall_slot_base_.push_back(slots);
+    slots += static_cast<std::size_t>(w->max_contacts());
+  }
+  wall_history_.resize(slots);
+  for (auto& h : wall_history_) h.resize(particles_.size());
+  list_ = NeighbourList{};
+  prepared_ = true;
+  rebuild();
+  compute_forces();
+}
+
+void Simulation::rebuild() {
+  rebuild_neighbour_list(particles_, box_, settings_.skin, list_, new_to_old_);
+  std::vector<ContactHistory> scratch;
+  for (auto& h : wall_history_) {
+    h.resize(particles_.size());
+    scratch.resize(h.size());
+    for (std::size_t k = 0; k < h.size(); ++k) scratch[k] = h[new_to_old_[k]];
+    h.swap(scratch);
+  }
+}
+
+void Simulation::step() {
+  if (!prepared_) prepare();
+  const double dt = settings_.dt, half = 0.5 * dt;
+  const Vec3 g = settings_.gravity;
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  // Velocity Verlet, kick-drift-kick (as LIGGGHTS' fix nve/sphere). Velocity-dependent forces (damping,
+  // drag) are evaluated with the half-step velocity; the tangential spring increment v_t dt with it is
+  // the exact midpoint displacement.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double im = p.inverse_mass[i];
+    const Vec3 acc = im * p.force[i] + (im > 0.0 ? g : Vec3{});
+    p.velocity[i] += half * acc;
+    p.angular_velocity[i] += (half * p.inverse_inertia[i]) * p.torque[i];
+    p.position[i] += dt * p.velocity[i];
+  }
+  ++steps_;
+  time_ = static_cast<double>(steps_) * dt; // no drift from summing dt
+  for (auto& w : walls_) w->advance(time_, dt);
+  if (list_.needs_rebuild(p)) rebuild();
+  compute_forces();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double im = p.inverse_mass[i];
+    const Vec3 acc = im * p.force[i] + (im > 0.0 ? g : Vec3{});
+    p.velocity[i] += half * acc;
+    p.angular_velocity[i] += (half * p.inverse_inertia[i]) * p.torque[i];
+  }
+}
+
+void Simulation::compute_forces() {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  const double drag = settings_.drag_rate;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.force[i] = (-drag * p.mass[i]) * p.velocity[i];
+    p.torque[i] = {};
+  }
+  if (settings_.model == ContactModelKind::hertz) {
+    pair_forces<HertzLaw>(hertz_pairs_);
+    wall_forces<HertzLaw>(hertz_walls_);
+  } else {
+    pair_forces<LudingLaw>(luding_pairs_);
+    wall_forces<LudingLaw>(luding_walls_);
+  }
+}
+
+template <class Law>
+void Simulation::pair_forces(const std::vector<typename Law::Parameters>& table) {
+  Particles& p = particles_;
+  NeighbourList& list = list_;
+  const std::size_t m = materials_.size();
+  const double dt = settings_.dt;
+  const Vec3 half = box_.half_length(), full = box_.full_length();
+  const std::size_t slabs = list.slab_count();
+  std::size_t touching = 0;
+  // Two phases: even slabs, then odd slabs. A slab's rows touch only its own and the next slab's
+  // particles, so slabs of one phase never write the same particle, and each particle's sum order is
+  // fixed by the list alone (bitwise identical results for any thread count).
+  for (std::size_t phase = 0; phase < 2; ++phase) {
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : touching)
+    for (std::size_t s = phase; s < slabs; s += 2) {
+      for (std::uint32_t i = list.slab_start[s]; i < list.slab_start[s + 1]; ++i) {
+        const Vec3 xi = p.position[i], vi = p.velocity[i], wi = p.angular_velocity[i];
+        const double ri = p.radius[i], mi = p.mass[i];
+        const std::size_t row_material = p.material[i] * m;
+        Vec3 fi{}, ti{};
+        for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+          const std::uint32_t j = list.partner[e];
+          const Vec3 d = minimum_image(xi - p.position[j], half, full);
+          const double rj = p.radius[j];
+          const double sum_r = ri + rj;
+          const double dist2 = dot(d, d);
+          ContactHistory& h = list.history[e];
+          if (dist2 >= sum_r * sum_r) {
+            h = ContactHistory{}; // the pair separated: history is dropped
+            continue;
+          }
+          ++touching;
+          const double dist = std::sqrt(dist2);
+          PairKinematics k;
+          k.normal = (1.0 / dist) * d;
+          k.overlap = sum_r - dist;
+          k.effective_radius = ri * rj / sum_r;
+          const double mj = p.mass[j];
+          k.effective_mass = mi * mj / (mi + mj);
+          k.relative_velocity =
+              contact_relative_velocity(vi, wi, ri, p.velocity[j], p.angular_velocity[j], rj, k.normal);
+          const ContactForce c = Law::evaluate(k, table[row_material + p.material[j]], h, dt);
+          const Vec3 lever = cross(k.normal, c.tangential); // torque_i = -r_i n x F_t, torque_j = -r_j n x F_t
+          fi += c.force;
+          ti -= ri * lever;
+          p.force[j] -= c.force;
+          p.torque[j] -= rj * lever;
+        }
+        p.force[i] += fi;
+        p.torque[i] += ti;
+      }
+    }
+  }
+  contact_count_ = touching;
+}
+
+template <class Law>
+void Simulation::wall_forces(const std::vector<typename Law::Parameters>& table) {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  const std::size_t m = materials_.size();
+  const double dt = settings_.dt;
+  // Wall totals are summed over fixed blocks of particles, then the blocks in order, so the sum does not
+  // depend on the thread count.
+  constexpr std::size_t block = 1024;
+  const std::size_t blocks = (n + block - 1) / block;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const Wall& wall = *walls_[w];
+    const std::size_t slots = static_cast<std::size_t>(wall.max_contacts());
+    std::vector<Vec3> block_force(blocks);
+    std::size_t touching = 0;
+#pragma omp parallel for schedule(static) reduction(+ : touching)
+    for (std::size_t b = 0; b < blocks; ++b) {
+      Vec3 total{};
+      for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
+        for (std::size_t s = 0; s < slots; ++s) {
+          ContactHistory& h = wall_history_[wall_slot_base_[w] + s][i];
+          WallContact wc;
+          if (!wall.contact(static_cast<int>(s), p.position[i], p.radius[i], wc)) {
+            h = ContactHistory{};
+            continue;
+          }
+          ++touching;
+          PairKinematics k;
+          k.normal = wc.normal;
+          k.overlap = wc.overlap;
+          k.effective_radius = p.radius[i]; // R_wall = infinity (Eq. 7)
+          k.effective_mass = p.mass[i];     // m_wall = infinity (Eq. 8)
+          k.relative_velocity = contact_relative_velocity(p.velocity[i], p.angular_velocity[i], p.radius[i],
+                                                          wc.surface_velocity, Vec3{}, 0.0, wc.normal);
+          const ContactForce c =
+              Law::evaluate(k, table[p.material[i] * m + wall.material], h, dt);
+          p.force[i] += c.force;
+          p.torque[i] -= p.radius[i] * cross(wc.normal, c.tangential);
+          total -= c.force;
+        }
+      }
+      block_force[b] = total;
+    }
+    Vec3 sum{};
+    for (const Vec3& f : block_force) sum += f;
+    wall_force_[w] = sum;
+    contact_count_ += touching;
+  }
+}
+
+double Simulation::kinetic_energy() const {
+  const Particles& p = particles_;
+  double e = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    e += 0.5 * p.mass[i] * dot(p.velocity[i], p.velocity[i]);
+    if (p.inverse_inertia[i] > 0.0)
+      e += 0.5 / p.inverse_inertia[i] * dot(p.angular_velocity[i], p.angular_velocity[i]);
+  }
+  return e;
+}
+
+} // namespace dosator

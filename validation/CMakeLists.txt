@@ -1,0 +1,1 @@
+# validation: see its README.md

@@ -1,0 +1,1 @@
+# verification: see its README.md
