@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The test command (README.md): installs what is missing, builds, runs the CI test labels
+# (unit, verification, validation), then the unit tests again under AddressSanitizer and
+# UndefinedBehaviorSanitizer, then the static checks on the engine.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+start=$(date +%s)
+"$root/ci/install-deps.sh"
+export OMP_NUM_THREADS=${OMP_NUM_THREADS:-2}
+
+echo "== Release build"
+"$root/ci/build.sh" "$root/build"
+echo "== Tests: unit, verification, validation"
+ctest --test-dir "$root/build" -L 'unit|verification|validation' --output-on-failure -j"$(nproc)"
+
+echo "== Unit tests under ASan + UBSan"
+"$root/ci/build.sh" "$root/build-sanitize" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDOSATOR_SANITIZE=ON \
+  -DDOSATOR_BUILD_BENCH=OFF
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir "$root/build-sanitize" -L unit --output-on-failure -j"$(nproc)"
+
+echo "== Static checks"
+"$root/ci/lint.sh" "$root/build"
+
+echo "ci/test.sh: all green in $(( $(date +%s) - start )) s"
