@@ -24,7 +24,7 @@ int run_contact(const std::string& case_file, const std::vector<std::string>& se
 
 } // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   CLI::App app{"dosator: DEM simulation of the dosator capsule-filling process"};
   app.set_version_flag("--version", std::string("dosator ") + dosator::version);
   app.require_subcommand(1);
@@ -55,5 +55,8 @@ int main(int argc, char** argv) {
     std::cerr << "dosator: failure: " << e.what() << "\n";
     return 1;
   }
+  return 1;
+} catch (...) {
+  std::cerr << "dosator: failure: unexpected exception\n";
   return 1;
 }

@@ -30,8 +30,11 @@ void set_dotted(toml::table& root, std::string_view key, toml::node&& value, con
       t->insert(part, toml::table{});
       child = t->get(part);
     }
-    if (!child->is_table())
-      throw InputError(source + ": --set key '" + std::string(key) + "': '" + part + "' is not a table");
+    if (!child->is_table()) {
+      std::string msg = source;
+      msg.append(": --set key '").append(key).append("': '").append(part).append("' is not a table");
+      throw InputError(msg);
+    }
     t = child->as_table();
     start = dot_pos + 1;
   }
@@ -140,7 +143,7 @@ std::string ConfigReader::string(std::string_view key, std::string_view fallback
 
 std::string ConfigReader::choice(std::string_view key, std::string_view fallback,
                                  const std::vector<std::string>& choices) {
-  const std::string v = string(key, fallback);
+  std::string v = string(key, fallback);
   for (const std::string& c : choices)
     if (v == c) return v;
   std::string allowed;
