@@ -26,7 +26,6 @@ std::size_t Simulation::add_wall(std::unique_ptr<Wall> wall) {
     throw InputError("wall '" + wall->name + "': material index " + std::to_string(wall->material) +
                      " is not defined");
   walls_.push_back(std::move(wall));
-  wall_force_.emplace_back();
   prepared_ = false;
   return walls_.size() - 1;
 }
@@ -80,12 +79,15 @@ void Simulation::prepare() {
     wall_slot_base_.push_back(slots);
     slots += static_cast<std::size_t>(w->max_contacts());
   }
+  slot_force_.assign(slots, Vec3{});
   wall_history_.resize(slots);
   for (auto& h : wall_history_) h.resize(particles_.size());
   list_ = NeighbourList{};
   prepared_ = true;
   rebuild();
-  compute_forces();
+  // Forces at t = 0 for the first half kick. The springs must not advance here (spring_dt = 0): the
+  // first step's evaluation adds the first displacement; doing it twice would be a first-order error.
+  compute_forces(0.0);
 }
 
 void Simulation::rebuild() {
@@ -118,9 +120,9 @@ void Simulation::step() {
   }
   ++steps_;
   time_ = static_cast<double>(steps_) * dt; // no drift from summing dt
-  for (auto& w : walls_) w->advance(time_, dt);
+  for (auto& w : walls_) w->move_to(time_);
   if (list_.needs_rebuild(p)) rebuild();
-  compute_forces();
+  compute_forces(dt);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const double im = p.inverse_mass[i];
@@ -130,7 +132,7 @@ void Simulation::step() {
   }
 }
 
-void Simulation::compute_forces() {
+void Simulation::compute_forces(double spring_dt) {
   Particles& p = particles_;
   const std::size_t n = p.size();
   const double drag = settings_.drag_rate;
@@ -140,20 +142,19 @@ void Simulation::compute_forces() {
     p.torque[i] = {};
   }
   if (settings_.model == ContactModelKind::hertz) {
-    pair_forces<HertzLaw>(hertz_pairs_);
-    wall_forces<HertzLaw>(hertz_walls_);
+    pair_forces<HertzLaw>(hertz_pairs_, spring_dt);
+    wall_forces<HertzLaw>(hertz_walls_, spring_dt);
   } else {
-    pair_forces<LudingLaw>(luding_pairs_);
-    wall_forces<LudingLaw>(luding_walls_);
+    pair_forces<LudingLaw>(luding_pairs_, spring_dt);
+    wall_forces<LudingLaw>(luding_walls_, spring_dt);
   }
 }
 
 template <class Law>
-void Simulation::pair_forces(const std::vector<typename Law::Parameters>& table) {
+void Simulation::pair_forces(const std::vector<typename Law::Parameters>& table, double dt) {
   Particles& p = particles_;
   NeighbourList& list = list_;
   const std::size_t m = materials_.size();
-  const double dt = settings_.dt;
   const Vec3 half = box_.half_length(), full = box_.full_length();
   const std::size_t slabs = list.slab_count();
   std::size_t touching = 0;
@@ -205,11 +206,10 @@ void Simulation::pair_forces(const std::vector<typename Law::Parameters>& table)
 }
 
 template <class Law>
-void Simulation::wall_forces(const std::vector<typename Law::Parameters>& table) {
+void Simulation::wall_forces(const std::vector<typename Law::Parameters>& table, double dt) {
   Particles& p = particles_;
   const std::size_t n = p.size();
   const std::size_t m = materials_.size();
-  const double dt = settings_.dt;
   // Wall totals are summed over fixed blocks of particles, then the blocks in order, so the sum does not
   // depend on the thread count.
   constexpr std::size_t block = 1024;
@@ -217,14 +217,14 @@ void Simulation::wall_forces(const std::vector<typename Law::Parameters>& table)
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const Wall& wall = *walls_[w];
     const std::size_t slots = static_cast<std::size_t>(wall.max_contacts());
-    std::vector<Vec3> block_force(blocks);
+    const std::size_t base = wall_slot_base_[w];
+    std::vector<Vec3> block_force(blocks * slots);
     std::size_t touching = 0;
 #pragma omp parallel for schedule(static) reduction(+ : touching)
     for (std::size_t b = 0; b < blocks; ++b) {
-      Vec3 total{};
       for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
         for (std::size_t s = 0; s < slots; ++s) {
-          ContactHistory& h = wall_history_[wall_slot_base_[w] + s][i];
+          ContactHistory& h = wall_history_[base + s][i];
           WallContact wc;
           if (!wall.contact(static_cast<int>(s), p.position[i], p.radius[i], wc)) {
             h = ContactHistory{};
@@ -242,16 +242,87 @@ void Simulation::wall_forces(const std::vector<typename Law::Parameters>& table)
               Law::evaluate(k, table[p.material[i] * m + wall.material], h, dt);
           p.force[i] += c.force;
           p.torque[i] -= p.radius[i] * cross(wc.normal, c.tangential);
-          total -= c.force;
+          block_force[b * slots + s] -= c.force;
         }
       }
-      block_force[b] = total;
     }
-    Vec3 sum{};
-    for (const Vec3& f : block_force) sum += f;
-    wall_force_[w] = sum;
+    for (std::size_t s = 0; s < slots; ++s) {
+      Vec3 sum{};
+      for (std::size_t b = 0; b < blocks; ++b) sum += block_force[b * slots + s];
+      slot_force_[base + s] = sum;
+    }
     contact_count_ += touching;
   }
+}
+
+Vec3 Simulation::wall_force(std::size_t w) const {
+  Vec3 sum{};
+  for (int s = 0; s < walls_[w]->max_contacts(); ++s) sum += wall_slot_force(w, s);
+  return sum;
+}
+
+Simulation::State Simulation::state() const {
+  return State{particles_, list_, wall_history_, time_, steps_};
+}
+
+void Simulation::restore(State s) {
+  if (!prepared_) prepare();
+  if (s.wall_history.size() != wall_history_.size())
+    throw InputError("checkpoint: it has " + std::to_string(s.wall_history.size()) +
+                     " wall contact slots, this run has " + std::to_string(wall_history_.size()));
+  particles_ = std::move(s.particles);
+  list_ = std::move(s.list);
+  wall_history_ = std::move(s.wall_history);
+  time_ = s.time;
+  steps_ = s.steps;
+  for (auto& w : walls_) w->move_to(time_);
+  // The saved forces are those of the last step; recomputing them would advance the tangential springs
+  // a second time, so they are kept as saved.
+}
+
+void Simulation::remove_particles(const std::vector<std::uint8_t>& keep) {
+  if (!prepared_) prepare();
+  const std::size_t n = particles_.size();
+  std::vector<std::uint32_t> kept; // new -> old
+  std::vector<std::uint32_t> old_to_new(n, UINT32_MAX);
+  for (std::size_t i = 0; i < n; ++i)
+    if (keep[i]) {
+      old_to_new[i] = static_cast<std::uint32_t>(kept.size());
+      kept.push_back(static_cast<std::uint32_t>(i));
+    }
+  // Compact the particle arrays (permute with a shorter index list).
+  Particles& p = particles_;
+  auto compact = [&](auto& v) {
+    std::decay_t<decltype(v)> out(kept.size());
+    for (std::size_t k = 0; k < kept.size(); ++k) out[k] = v[kept[k]];
+    v.swap(out);
+  };
+  compact(p.position);
+  compact(p.velocity);
+  compact(p.angular_velocity);
+  compact(p.force);
+  compact(p.torque);
+  compact(p.radius);
+  compact(p.mass);
+  compact(p.inverse_mass);
+  compact(p.inverse_inertia);
+  compact(p.material);
+  compact(p.id);
+  for (auto& h : wall_history_) compact(h);
+  // Rebuild the pair list over the survivors, carrying the history of surviving pairs.
+  NeighbourList old = std::move(list_);
+  list_ = NeighbourList{};
+  rebuild();
+  for (std::uint32_t i = 0; i < particles_.size(); ++i)
+    for (std::uint32_t e = list_.row_start[i]; e < list_.row_start[i + 1]; ++e) {
+      const std::uint32_t a = kept[new_to_old_[i]], b = kept[new_to_old_[list_.partner[e]]];
+      bool flipped = false;
+      if (const ContactHistory* h = old.find(a, b, flipped)) {
+        list_.history[e] = *h;
+        if (flipped) list_.history[e].spring = -h->spring;
+      }
+    }
+  compute_forces(0.0); // no spring increment: time does not advance here
 }
 
 double Simulation::kinetic_energy() const {

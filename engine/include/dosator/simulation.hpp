@@ -45,8 +45,13 @@ public:
   std::size_t add_wall(std::unique_ptr<Wall> wall);
   std::size_t wall_count() const { return walls_.size(); }
   const Wall& wall(std::size_t w) const { return *walls_[w]; }
-  // Total force exerted by the particles on wall w during the last force evaluation [N].
-  const Vec3& wall_force(std::size_t w) const { return wall_force_[w]; }
+  // Total force exerted by the particles on wall w (all its contact slots) during the last force
+  // evaluation [N], and the part of it exerted through one slot (e.g. the piston face of the tube).
+  Vec3 wall_force(std::size_t w) const;
+  const Vec3& wall_slot_force(std::size_t w, int slot) const {
+    return slot_force_[wall_slot_base_[w] + static_cast<std::size_t>(slot)];
+  }
+  Wall& wall(std::size_t w) { return *walls_[w]; }
   // History of particle i's contact with wall w, slot s.
   const ContactHistory& wall_history(std::size_t w, int slot, std::size_t i) const;
 
@@ -63,16 +68,33 @@ public:
   std::size_t contact_count() const { return contact_count_; } // touching pairs + wall contacts
   double kinetic_energy() const; // translational + rotational [J]
 
-  // Pair history as seen from i (nullptr when not listed); see NeighbourList::find.
+  // Pair history as seen from i (zero when not listed); see NeighbourList::find.
   ContactHistory pair_history(std::size_t i, std::size_t j) const;
+
+  // The complete dynamic state. Restoring a saved state into a simulation with the same settings,
+  // materials and walls continues bitwise identically to an uninterrupted run (checkpoints).
+  struct State {
+    Particles particles;
+    NeighbourList list;
+    std::vector<std::vector<ContactHistory>> wall_history; // [wall slot][particle]
+    double time = 0.0;
+    long steps = 0;
+  };
+  State state() const;
+  void restore(State s);
+  // Removes the particles for which keep(i) is false (e.g. trimming a bed), keeping contact history of the
+  // remaining pairs; forces are re-evaluated.
+  template <class Keep>
+  void remove_particles_if_not(Keep keep);
 
 private:
   void rebuild();
-  void compute_forces();
+  // spring_dt: the time over which the tangential springs advance (dt in a step, 0 when only re-evaluating).
+  void compute_forces(double spring_dt);
   template <class Law>
-  void pair_forces(const std::vector<typename Law::Parameters>& table);
+  void pair_forces(const std::vector<typename Law::Parameters>& table, double dt);
   template <class Law>
-  void wall_forces(const std::vector<typename Law::Parameters>& table);
+  void wall_forces(const std::vector<typename Law::Parameters>& table, double dt);
 
   Box box_;
   SimulationSettings settings_;
@@ -82,7 +104,8 @@ private:
   std::vector<std::unique_ptr<Wall>> walls_;
   std::vector<std::vector<ContactHistory>> wall_history_; // [wall slot][particle]
   std::vector<std::size_t> wall_slot_base_;
-  std::vector<Vec3> wall_force_;
+  std::vector<Vec3> slot_force_; // [wall slot]
+  void remove_particles(const std::vector<std::uint8_t>& keep);
   std::vector<HertzPairParameters> hertz_pairs_, hertz_walls_;   // [m_i * M + m_j]
   std::vector<LudingPairParameters> luding_pairs_, luding_walls_;
   std::vector<std::uint32_t> new_to_old_;
@@ -91,5 +114,12 @@ private:
   long steps_ = 0;
   std::size_t contact_count_ = 0;
 };
+
+template <class Keep>
+void Simulation::remove_particles_if_not(Keep keep) {
+  std::vector<std::uint8_t> flags(particles_.size());
+  for (std::size_t i = 0; i < flags.size(); ++i) flags[i] = keep(i) ? 1 : 0;
+  remove_particles(flags);
+}
 
 } // namespace dosator

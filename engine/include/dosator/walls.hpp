@@ -22,8 +22,9 @@ public:
   virtual int max_contacts() const = 0;
   // Writes the contact of slot `slot` for a sphere (centre, radius); returns false when not touching.
   virtual bool contact(int slot, const Vec3& centre, double radius, WallContact& out) const = 0;
-  // Prescribed motion: move by one time step ending at time t_new.
-  virtual void advance(double t_new, double dt) = 0;
+  // Prescribed motion: place the wall where it is at time t (a function of t alone, so that a run resumed
+  // from a checkpoint sees exactly the same wall).
+  virtual void move_to(double t) = 0;
 
   std::uint16_t material = 0; // index into the material table; the particles' material by default
   std::string name = "wall";
@@ -43,12 +44,12 @@ public:
     out.surface_velocity = velocity_;
     return true;
   }
-  void advance(double /*t_new*/, double dt) override { point_ += dt * velocity_; }
+  void move_to(double t) override { point_ = origin_ + t * velocity_; }
   const Vec3& point() const { return point_; }
   const Vec3& normal() const { return normal_; }
 
 private:
-  Vec3 point_, normal_, velocity_;
+  Vec3 origin_, point_, normal_, velocity_;
 };
 
 } // namespace dosator
