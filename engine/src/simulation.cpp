@@ -76,6 +76,8 @@ void Simulation::prepare() {
   wall_slot_base_.clear();
   std::size_t slots = 0;
   for (const auto& w : walls_) {
+    if (w->max_contacts() < 1 || w->max_contacts() > 8)
+      throw InputError("wall '" + w->name + "': 1 to 8 contact slots are supported");
     wall_slot_base_.push_back(slots);
     slots += static_cast<std::size_t>(w->max_contacts());
   }
@@ -99,6 +101,21 @@ void Simulation::rebuild() {
     for (std::size_t k = 0; k < h.size(); ++k) scratch[k] = h[new_to_old_[k]];
     h.swap(scratch);
   }
+  refresh_wall_masks();
+}
+
+void Simulation::refresh_wall_masks() {
+  const std::size_t n = particles_.size();
+  wall_touching_.assign(walls_.size(), std::vector<std::uint8_t>(n, 0));
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    for (int s = 0; s < walls_[w]->max_contacts(); ++s) {
+      const auto& hist = wall_history_[wall_slot_base_[w] + static_cast<std::size_t>(s)];
+      for (std::size_t i = 0; i < n; ++i) {
+        const ContactHistory& h = hist[i];
+        if (h.delta_max != 0.0 || h.sliding != 0 || !(h.spring == Vec3{}))
+          wall_touching_[w][i] |= static_cast<std::uint8_t>(1u << s);
+      }
+    }
 }
 
 void Simulation::step() {
@@ -223,13 +240,23 @@ void Simulation::wall_forces(const std::vector<typename Law::Parameters>& table,
 #pragma omp parallel for schedule(static) reduction(+ : touching)
     for (std::size_t b = 0; b < blocks; ++b) {
       for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
+        std::uint8_t& mask = wall_touching_[w][i];
+        if (!wall.may_touch(p.position[i], p.radius[i])) {
+          for (std::size_t s = 0; mask != 0 && s < slots; ++s)
+            if ((mask >> s) & 1u) wall_history_[base + s][i] = ContactHistory{};
+          mask = 0;
+          continue;
+        }
         for (std::size_t s = 0; s < slots; ++s) {
           ContactHistory& h = wall_history_[base + s][i];
+          const auto bit = static_cast<std::uint8_t>(1u << s);
           WallContact wc;
           if (!wall.contact(static_cast<int>(s), p.position[i], p.radius[i], wc)) {
-            h = ContactHistory{};
+            if (mask & bit) h = ContactHistory{}; // separated: history is dropped
+            mask = static_cast<std::uint8_t>(mask & ~bit);
             continue;
           }
+          mask |= bit;
           ++touching;
           PairKinematics k;
           k.normal = wc.normal;
@@ -273,6 +300,7 @@ void Simulation::restore(State s) {
   particles_ = std::move(s.particles);
   list_ = std::move(s.list);
   wall_history_ = std::move(s.wall_history);
+  refresh_wall_masks();
   time_ = s.time;
   steps_ = s.steps;
   for (auto& w : walls_) w->move_to(time_);
@@ -309,6 +337,7 @@ void Simulation::remove_particles(const std::vector<std::uint8_t>& keep) {
   compact(p.material);
   compact(p.id);
   for (auto& h : wall_history_) compact(h);
+  refresh_wall_masks();
   // Rebuild the pair list over the survivors, carrying the history of surviving pairs.
   NeighbourList old = std::move(list_);
   list_ = NeighbourList{};

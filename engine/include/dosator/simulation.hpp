@@ -104,6 +104,10 @@ private:
   std::vector<std::unique_ptr<Wall>> walls_;
   std::vector<std::vector<ContactHistory>> wall_history_; // [wall slot][particle]
   std::vector<std::size_t> wall_slot_base_;
+  // [wall][particle] bit s set while slot s holds (possibly non-zero) history: lets the wall loop skip
+  // far particles without touching their history. Derived from wall_history_ (refresh_wall_masks()).
+  std::vector<std::vector<std::uint8_t>> wall_touching_;
+  void refresh_wall_masks();
   std::vector<Vec3> slot_force_; // [wall slot]
   void remove_particles(const std::vector<std::uint8_t>& keep);
   std::vector<HertzPairParameters> hertz_pairs_, hertz_walls_;   // [m_i * M + m_j]

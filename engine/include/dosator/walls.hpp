@@ -19,7 +19,9 @@ struct WallContact {
 class Wall {
 public:
   virtual ~Wall() = default;
-  virtual int max_contacts() const = 0;
+  virtual int max_contacts() const = 0; // at most 8
+  // Cheap bounding test: false guarantees that no slot touches the sphere (skips the per-slot tests).
+  virtual bool may_touch(const Vec3& /*centre*/, double /*radius*/) const { return true; }
   // Writes the contact of slot `slot` for a sphere (centre, radius); returns false when not touching.
   virtual bool contact(int slot, const Vec3& centre, double radius, WallContact& out) const = 0;
   // Prescribed motion: place the wall where it is at time t (a function of t alone, so that a run resumed
