@@ -9,16 +9,23 @@ add_library(dosator_engine STATIC
   src/timestep.cpp
   src/walls.cpp
   src/packing.cpp
+  src/bed.cpp
+  src/dose.cpp
   src/config.cpp
   src/contact_case.cpp
   src/contact_runner.cpp
+  src/hdf5_io.cpp
+  src/vtk_output.cpp
+  src/motion.cpp
+  src/dosator_tube.cpp
 )
 target_include_directories(dosator_engine PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(dosator_engine SYSTEM PUBLIC ${CLI11_INCLUDE_DIR})
 target_link_libraries(dosator_engine PUBLIC OpenMP::OpenMP_CXX PkgConfig::TOMLPP dosator_fp
-                      PRIVATE dosator_warnings)
+                      PRIVATE dosator_warnings HDF5::HDF5)
 
 add_executable(dosator app/main.cpp)
 target_link_libraries(dosator PRIVATE dosator_engine dosator_warnings)
+target_compile_definitions(dosator PRIVATE DOSATOR_SCRIPT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
 
 add_subdirectory(tests)

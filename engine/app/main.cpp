@@ -1,14 +1,37 @@
-// dosator: command-line front end. Exit codes: 0 success, 2 bad input (message on stderr), 1 other failure.
+// dosator: command-line front end. Exit codes: 0 success, 2 bad input (message on stderr), 1 other failure,
+// 130 interrupted by SIGINT/SIGTERM (a checkpoint and a valid partial trace were written).
+#include "dosator/bed.hpp"
 #include "dosator/contact_runner.hpp"
+#include "dosator/dose.hpp"
 #include "dosator/error.hpp"
+#include "dosator/hdf5_io.hpp"
 #include "dosator/version.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
+#ifndef DOSATOR_SCRIPT_DIR
+#define DOSATOR_SCRIPT_DIR ""
+#endif
+
 namespace {
+
+std::atomic<bool> stop_requested{false};
+extern "C" void on_signal(int /*sig*/) { stop_requested.store(true); }
+
+std::string format_duration(double s) {
+  char b[64];
+  if (s < 120) std::snprintf(b, sizeof b, "%.0f s", s);
+  else if (s < 7200) std::snprintf(b, sizeof b, "%.1f min", s / 60);
+  else std::snprintf(b, sizeof b, "%.1f h", s / 3600);
+  return b;
+}
 
 int run_contact(const std::string& case_file, const std::vector<std::string>& sets, const std::string& out,
                 bool force_dt, bool quiet) {
@@ -22,23 +45,126 @@ int run_contact(const std::string& case_file, const std::vector<std::string>& se
   return 0;
 }
 
+int run_bed(const std::string& file, const std::vector<std::string>& sets, const std::string& out, int threads,
+            bool force_dt, bool quiet) {
+  dosator::BedConfig c = dosator::load_bed_config(file, sets);
+  if (threads > 0) c.threads = threads;
+  c.force_dt = force_dt;
+  dosator::BedReport report;
+  dosator::Simulation sim = dosator::create_bed(c, report, [&](double t, double rms, double rate) {
+    if (!quiet)
+      std::fprintf(stderr, "\rdosator bed: t = %7.2f ms, rms speed %.3e m/s (settled below %.1e), %.2f M particle-steps/s   ",
+                   t * 1e3, rms, c.settle_rms_speed, rate / 1e6);
+  });
+  if (!quiet) std::fprintf(stderr, "\n");
+  dosator::write_state(out, sim.state(), {{"config", c.toml_text}, {"model", std::string(dosator::to_string(c.model))},
+                                          {"kind", "bed"}},
+                       {{"bed_height", c.height}, {"box_x", c.box_x}, {"box_y", c.box_y},
+                        {"density", c.material.density}, {"seed", static_cast<double>(c.seed)},
+                        {"settling_velocity", c.settling_velocity}, {"bulk_density", report.bulk_density},
+                        {"solid_fraction", report.solid_fraction}, {"dt", c.dt}});
+  if (!quiet) std::cout << report.describe() << "\nbed: " << out << "\n";
+  return 0;
+}
+
+int run_dose(const std::string& file, const std::vector<std::string>& sets, const std::string& bed,
+             const std::string& out, bool resume, int threads, bool force_dt, bool quiet) {
+  dosator::DoseConfig c = dosator::load_dose_config(file, sets);
+  if (threads > 0) c.threads = threads;
+  c.force_dt = force_dt;
+  dosator::DoseOptions o;
+  o.resume = resume;
+  o.stop = &stop_requested;
+  if (!quiet)
+    o.progress = [](const dosator::DoseProgress& p) {
+      std::fprintf(stderr, "\rdosator dose: t = %7.2f / %.2f ms (%3.0f%%), tube at %.3f mm, chamber %.3f mg, %.2f M particle-steps/s, ETA %s   ",
+                   p.time * 1e3, p.end_time * 1e3, 100 * p.time / p.end_time, p.tube_z * 1e3, p.mass * 1e6,
+                   p.rate / 1e6, format_duration(p.eta_seconds).c_str());
+    };
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const dosator::DoseOutcome r = dosator::run_dose(c, bed, out, o);
+  if (!quiet) std::fprintf(stderr, "\n");
+  if (r.interrupted) {
+    std::cerr << "dosator dose: interrupted at step " << r.steps << "; checkpoint and partial trace written. "
+              << "Continue with the same command and --resume.\n";
+    return 130;
+  }
+  if (!quiet)
+    std::printf("dose: %zu particles, %ld steps, theta = %.4f, dosed mass %.4f mg, wall time %s\ntrace: %s\n",
+                r.particles, r.steps, r.motion.theta, r.final_mass * 1e6, format_duration(r.wall_seconds).c_str(),
+                out.c_str());
+  return 0;
+}
+
+int run_export(const std::string& trace, const std::string& out) {
+  const dosator::Trace t = dosator::read_trace(trace);
+  const std::string path = out.empty() ? std::filesystem::path(trace).replace_extension(".csv").string() : out;
+  dosator::write_trace_csv(path, t);
+  std::cout << "csv: " << path << "\n";
+  return 0;
+}
+
+int run_plot(const std::vector<std::string>& traces, const std::string& out) {
+  for (const std::string& t : traces) (void)dosator::read_trace(t); // clear errors before python starts
+  std::string script = std::string(DOSATOR_SCRIPT_DIR) + "/plot_trace.py";
+  if (const char* dir = std::getenv("DOSATOR_SCRIPT_DIR")) script = std::string(dir) + "/plot_trace.py";
+  if (!std::filesystem::exists(script)) throw std::runtime_error("plot script not found: " + script);
+  std::string cmd = "/usr/bin/python3 '" + script + "' --out '" + out + "'";
+  for (const std::string& t : traces) cmd += " '" + t + "'";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) throw std::runtime_error("plotting failed (" + cmd + ")");
+  std::cout << "plot: " << out << "\n";
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) try {
   CLI::App app{"dosator: DEM simulation of the dosator capsule-filling process"};
   app.set_version_flag("--version", std::string("dosator ") + dosator::version);
   app.require_subcommand(1);
+  std::vector<std::string> sets;
+  bool force_dt = false, quiet = false, resume = false;
+  int threads = 0;
+  std::string input, out, bed;
+  std::vector<std::string> traces;
 
   CLI::App* contact = app.add_subcommand(
       "contact", "Run a single contact (particle on a wall or on a partner particle) and write its trace");
-  std::string case_file, out;
-  std::vector<std::string> sets;
-  bool force_dt = false, quiet = false;
-  contact->add_option("CASE", case_file, "case file (TOML), see docs/contact-runner.md")->required();
+  contact->add_option("CASE", input, "case file (TOML), see docs/contact-runner.md")->required();
   contact->add_option("--set", sets, "override a key, e.g. --set luding.k1=200 (repeatable)");
   contact->add_option("--out", out, "trace CSV: t,delta_n,f_n,v_z,delta_t,f_t,v_x,omega_y")->required();
   contact->add_flag("--force-dt", force_dt, "run even if dt is above the safe fraction of the collision time");
   contact->add_flag("--quiet", quiet, "print nothing on success");
+
+  CLI::App* bedcmd = app.add_subcommand("bed", "Create a settled powder bed (docs/bed-and-dose.md)");
+  bedcmd->add_option("BED", input, "bed configuration (TOML)")->required();
+  bedcmd->add_option("--out", out, "bed file (HDF5)")->required();
+  bedcmd->add_option("--set", sets, "override a key (repeatable)");
+  bedcmd->add_option("--threads", threads, "OpenMP threads (results do not depend on it)");
+  bedcmd->add_flag("--force-dt", force_dt, "run even if dt is unsafe");
+  bedcmd->add_flag("--quiet", quiet, "no progress or report");
+
+  CLI::App* dose = app.add_subcommand("dose", "Dip the dosator into a bed and record the trace (docs/bed-and-dose.md)");
+  dose->add_option("RUN", input, "run configuration (TOML)")->required();
+  dose->add_option("--bed", bed, "bed file written by `dosator bed`")->required();
+  dose->add_option("--out", out, "trace file (HDF5)")->required();
+  dose->add_option("--set", sets, "override a key (repeatable)");
+  dose->add_option("--threads", threads, "OpenMP threads (results do not depend on it)");
+  dose->add_flag("--resume", resume, "continue from <out>.checkpoint.h5 (bitwise identical to an uninterrupted run)");
+  dose->add_flag("--force-dt", force_dt, "run even if dt is unsafe");
+  dose->add_flag("--quiet", quiet, "no progress line");
+
+  CLI::App* exportcmd = app.add_subcommand("export", "Convert a trace to CSV");
+  exportcmd->add_option("TRACE", input, "trace file (HDF5)")->required();
+  bool csv = true;
+  exportcmd->add_flag("--csv", csv, "write CSV (the default and only format)");
+  exportcmd->add_option("--out", out, "CSV path (default: TRACE with .csv)");
+
+  CLI::App* plot = app.add_subcommand("plot", "Plot rho_rel and pressure over z_rel for one or more traces");
+  plot->add_option("TRACE", traces, "trace files (HDF5)")->required();
+  plot->add_option("--out", out, "PNG to write")->required();
 
   try {
     app.parse(argc, argv);
@@ -47,7 +173,11 @@ int main(int argc, char** argv) try {
     return code == 0 ? 0 : 2;
   }
   try {
-    if (*contact) return run_contact(case_file, sets, out, force_dt, quiet);
+    if (*contact) return run_contact(input, sets, out, force_dt, quiet);
+    if (*bedcmd) return run_bed(input, sets, out, threads, force_dt, quiet);
+    if (*dose) return run_dose(input, sets, bed, out, resume, threads, force_dt, quiet);
+    if (*exportcmd) return run_export(input, out);
+    if (*plot) return run_plot(traces, out);
   } catch (const dosator::InputError& e) {
     std::cerr << "dosator: error: " << e.what() << "\n";
     return 2;

@@ -120,6 +120,19 @@ double ConfigReader::number(std::string_view key, double fallback) {
   fail(key, "must be a number");
 }
 
+std::vector<double> ConfigReader::number_array(std::string_view key, const std::vector<double>& fallback) {
+  const toml::node* n = lookup(key);
+  if (n == nullptr) return fallback;
+  const toml::array* a = n->as_array();
+  if (a == nullptr) fail(key, "must be an array of numbers");
+  std::vector<double> out;
+  for (const toml::node& e : *a) {
+    if (!(e.is_floating_point() || e.is_integer())) fail(key, "must be an array of numbers");
+    out.push_back(*e.value<double>());
+  }
+  return out;
+}
+
 long ConfigReader::integer(std::string_view key, long fallback) {
   const toml::node* n = lookup(key);
   if (n == nullptr) return fallback;
@@ -162,20 +175,21 @@ void ConfigReader::finish() const {
 
 void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
   const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  {
+  std::error_code ignored;
+  try {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error(path.string() + ": cannot open " + tmp.string() + " for writing");
     write(out);
     out.flush();
-    if (!out) {
-      std::filesystem::remove(tmp);
-      throw std::runtime_error(path.string() + ": write failed");
-    }
+    if (!out) throw std::runtime_error(path.string() + ": write failed");
+  } catch (...) {
+    std::filesystem::remove(tmp, ignored); // never leave a half-written temporary behind
+    throw;
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
-    std::filesystem::remove(tmp);
+    std::filesystem::remove(tmp, ignored);
     throw std::runtime_error(path.string() + ": cannot rename the temporary file: " + ec.message());
   }
 }

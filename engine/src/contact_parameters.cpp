@@ -37,7 +37,9 @@ LudingPairParameters mix_luding(const LudingParameters& a, const LudingParameter
     m.mu_d = 0.5 * (a.mu_d + b.mu_d);
     m.f_k = 0.5 * (a.f_k + b.f_k);
     m.f_gamma = 0.5 * (a.f_gamma + b.f_gamma);
-    m.slip_variant = a.slip_variant;
+    // Symmetric in the pair: the stricter (holding) variant wins if either material asks for it.
+    m.slip_variant = (a.slip_variant == SlipVariant::hold || b.slip_variant == SlipVariant::hold) ? SlipVariant::hold
+                                                                                                 : SlipVariant::liggghts;
   }
   LudingPairParameters p;
   p.k1 = m.k1;

@@ -235,7 +235,8 @@ void Simulation::wall_forces(const std::vector<typename Law::Parameters>& table,
     const Wall& wall = *walls_[w];
     const std::size_t slots = static_cast<std::size_t>(wall.max_contacts());
     const std::size_t base = wall_slot_base_[w];
-    std::vector<Vec3> block_force(blocks * slots);
+    std::vector<Vec3>& block_force = block_force_;
+    block_force.assign(blocks * slots, Vec3{});
     std::size_t touching = 0;
 #pragma omp parallel for schedule(static) reduction(+ : touching)
     for (std::size_t b = 0; b < blocks; ++b) {

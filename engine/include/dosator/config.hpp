@@ -25,6 +25,7 @@ public:
   std::string string(std::string_view key, std::string_view fallback);
   // A string that must be one of `choices`.
   std::string choice(std::string_view key, std::string_view fallback, const std::vector<std::string>& choices);
+  std::vector<double> number_array(std::string_view key, const std::vector<double>& fallback);
   bool has(std::string_view key) const;
 
   // Throws InputError listing every key present in the file that was never read.

@@ -82,6 +82,10 @@ public:
   };
   State state() const;
   void restore(State s);
+  // Re-evaluates the forces of the current state without advancing time or the springs (after changing
+  // settings that enter the forces, e.g. switching the settling drag off or adding a wall).
+  void reevaluate_forces() { compute_forces(0.0); }
+  void set_drag_rate(double rate) { settings_.drag_rate = rate; }
   // Removes the particles for which keep(i) is false (e.g. trimming a bed), keeping contact history of the
   // remaining pairs; forces are re-evaluated.
   template <class Keep>
@@ -109,6 +113,7 @@ private:
   std::vector<std::vector<std::uint8_t>> wall_touching_;
   void refresh_wall_masks();
   std::vector<Vec3> slot_force_; // [wall slot]
+  std::vector<Vec3> block_force_; // scratch of wall_forces, kept to avoid an allocation per step
   void remove_particles(const std::vector<std::uint8_t>& keep);
   std::vector<HertzPairParameters> hertz_pairs_, hertz_walls_;   // [m_i * M + m_j]
   std::vector<LudingPairParameters> luding_pairs_, luding_walls_;

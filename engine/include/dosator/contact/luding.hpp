@@ -46,10 +46,22 @@ struct LudingNormal {
       f = std::min(p.k1 * delta, k2 * (delta - delta_max) + p.k1 * delta_max); // Eq. 19, first two cases
     }
     if (f <= -p.kc * delta) {
-      // Cohesive branch (Eq. 19, third case). Moving delta_max so that the k2 line through it meets this
-      // point makes a later reload leave the cohesive line continuously (NOTES item 3).
+      // Cohesive branch (Eq. 19, third case). delta_max moves so that the un/reloading line through it
+      // meets the cohesive line at the current overlap, and a later reload leaves it continuously.
+      // NOTES item 3 writes delta_max := (k2 + kc)/(k2 - k1) delta with the k2 of the *old* delta_max; but
+      // k2 itself depends on delta_max (Eq. 18), so after that reset the line no longer passes through
+      // (delta, -kc delta): a contact at rest leaves the cohesive line on the next step (a force jump of up
+      // to ~20 % with Table 3's values). We solve k2(dm) (delta - dm) + k1 dm = -kc delta for dm with
+      // k2(dm) = k1 + (k2max - k1) dm / delta*_max, the self-consistent root (the fixed point the LIGGGHTS
+      // reset converges to, and the continuous limit used by analytic/):
+      //   dm = (delta + sqrt(delta^2 + 4 (k1 + kc) delta delta*_max / (k2max - k1))) / 2.
+      // On the k2max line (beyond the plastic limit) the line does not depend on delta_max; the cohesive
+      // line is reached there only below the intersection, where the root is < delta*_max.
       f = -p.kc * delta;
-      if (k2 > p.k1) delta_max = (k2 + p.kc) / (k2 - p.k1) * delta;
+      if (p.k2max > p.k1) {
+        const double c = 4.0 * (p.k1 + p.kc) * delta * plastic_limit / (p.k2max - p.k1);
+        delta_max = std::min(0.5 * (delta + std::sqrt(delta * delta + c)), std::max(delta_max, plastic_limit));
+      }
     }
     h.delta_max = delta_max;
     const double gamma_n = p.damping_factor * std::sqrt(k.effective_mass);

@@ -1,0 +1,403 @@
+#include "dosator/error.hpp"
+#include "dosator/hdf5_io.hpp"
+#include "dosator/simulation.hpp"
+#include "dosator/version.hpp"
+#include "dosator/walls.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using namespace dosator;
+
+// libhdf5 1.10 itself leaks a few small blocks on some error paths while rejecting corrupt files (no identifier
+// of ours stays open: every test checks h5::open_object_count() == 0). Suppress only allocations made inside
+// libhdf5 when this executable runs under LeakSanitizer (ci/test.sh); a no-op otherwise.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libhdf5\n"; }
+
+namespace {
+
+// A fresh directory per test, removed afterwards.
+class Hdf5Io : public ::testing::Test {
+protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir = fs::temp_directory_path() /
+          ("dosator_h5_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  void TearDown() override {
+    EXPECT_EQ(h5::open_object_count(), 0) << "an HDF5 handle was left open";
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  fs::path dir;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void spit(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << text;
+}
+
+bool no_temp_files(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) return false;
+  return true;
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+// ContactHistory has padding: compare field by field.
+bool same_bits(const std::vector<ContactHistory>& a, const std::vector<ContactHistory>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (std::memcmp(&a[k].spring, &b[k].spring, sizeof(Vec3)) != 0 ||
+        std::memcmp(&a[k].delta_max, &b[k].delta_max, sizeof(double)) != 0 || a[k].sliding != b[k].sliding)
+      return false;
+  return true;
+}
+
+void expect_same_state(const Simulation::State& a, const Simulation::State& b) {
+  const Particles &p = a.particles, &q = b.particles;
+  EXPECT_TRUE(same_bits(p.position, q.position));
+  EXPECT_TRUE(same_bits(p.velocity, q.velocity));
+  EXPECT_TRUE(same_bits(p.angular_velocity, q.angular_velocity));
+  EXPECT_TRUE(same_bits(p.force, q.force));
+  EXPECT_TRUE(same_bits(p.torque, q.torque));
+  EXPECT_TRUE(same_bits(p.radius, q.radius));
+  EXPECT_TRUE(same_bits(p.mass, q.mass));
+  EXPECT_TRUE(same_bits(p.inverse_mass, q.inverse_mass));
+  EXPECT_TRUE(same_bits(p.inverse_inertia, q.inverse_inertia));
+  EXPECT_TRUE(same_bits(p.material, q.material));
+  EXPECT_TRUE(same_bits(p.id, q.id));
+  EXPECT_EQ(p.next_id, q.next_id);
+  const NeighbourList &l = a.list, &m = b.list;
+  EXPECT_TRUE(same_bits(l.row_start, m.row_start));
+  EXPECT_TRUE(same_bits(l.partner, m.partner));
+  EXPECT_TRUE(same_bits(l.history, m.history));
+  EXPECT_TRUE(same_bits(l.slab_start, m.slab_start));
+  EXPECT_TRUE(same_bits(l.position_at_build, m.position_at_build));
+  EXPECT_EQ(std::memcmp(&l.skin, &m.skin, sizeof(double)), 0);
+  EXPECT_EQ(l.builds, m.builds);
+  ASSERT_EQ(a.wall_history.size(), b.wall_history.size());
+  for (std::size_t w = 0; w < a.wall_history.size(); ++w) EXPECT_TRUE(same_bits(a.wall_history[w], b.wall_history[w]));
+  EXPECT_EQ(std::memcmp(&a.time, &b.time, sizeof(double)), 0);
+  EXPECT_EQ(a.steps, b.steps);
+}
+
+// ~320 cohesive Luding particles in a periodic column, packed slightly overlapping and falling at 0.2 m/s on a
+// plane floor: pair and wall contacts with non-zero springs and delta_max within a few hundred steps.
+Simulation make_simulation() {
+  const double r = 80e-6, spacing = 0.99 * 2 * r;
+  const int per_side = 8, layers = 5;
+  Box box;
+  box.lo = {0, 0, 0};
+  box.hi = {per_side * spacing, per_side * spacing, 1e-2};
+  box.periodic = {true, true, false};
+  SimulationSettings settings;
+  settings.model = ContactModelKind::luding;
+  settings.dt = 2e-7;
+  settings.threads = 1;
+  Material material;
+  Simulation sim(box, settings, {material});
+  std::uint64_t state = 12345;
+  auto uniform = [&] { // splitmix64-style, deterministic
+    state += 0x9E3779B97F4A7C15ull;
+    std::uint64_t z = state;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  for (int k = 0; k < layers; ++k)
+    for (int i = 0; i < per_side; ++i)
+      for (int j = 0; j < per_side; ++j) {
+        const double radius = r * (0.95 + 0.05 * uniform());
+        const Vec3 x{(i + 0.5) * spacing, (j + 0.5) * spacing, r + 1e-6 + k * spacing};
+        const Vec3 v{0.02 * (uniform() - 0.5), 0.02 * (uniform() - 0.5), -0.2};
+        const Vec3 w{100 * (uniform() - 0.5), 100 * (uniform() - 0.5), 0};
+        sim.particles().add(x, radius, material.density, 0, v, w);
+      }
+  sim.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}));
+  sim.prepare();
+  return sim;
+}
+
+} // namespace
+
+TEST_F(Hdf5Io, LayerRoundTripsEveryTypeAndCompressesLargeDatasets) {
+  const fs::path path = dir / "layer.h5";
+  std::vector<double> big(100000, 0.25);
+  std::vector<double> small{1.5, -0.0, 1e-300, std::numeric_limits<double>::infinity()};
+  std::vector<std::int64_t> i64{-1, 0, std::numeric_limits<std::int64_t>::max()};
+  std::vector<std::uint64_t> u64{0, std::numeric_limits<std::uint64_t>::max()};
+  std::vector<std::uint32_t> u32{7, 4000000000u};
+  std::vector<std::uint16_t> u16(1000, 65535);
+  std::vector<std::uint8_t> u8{0, 1, 255};
+  std::vector<Vec3> vec(700, Vec3{1, 2, 3});
+  vec[5] = {-1e-9, 3.5, 7};
+  write_hdf5_atomically(path, [&](h5::File& f) {
+    f.set_string_attribute("text", "h\u00e9llo\nworld");
+    f.set_string_attribute("empty", "");
+    f.set_double_attribute("real", 0.1);
+    f.set_int64_attribute("int", -42);
+    f.set_uint64_attribute("uint", 18446744073709551615ull);
+    h5::Group g = f.create_group("g", true);
+    g.write("z_big", big).set_string_attribute("units", "m");
+    g.write("small", small);
+    g.write("i64", i64);
+    g.write("u64", u64);
+    g.write("u32", u32);
+    g.write("u16", u16);
+    g.write("u8", u8);
+    g.write("vec", vec);
+    g.write("empty", std::vector<double>{});
+    g.write("empty_vec", std::vector<Vec3>{});
+  });
+  EXPECT_TRUE(no_temp_files(dir));
+  EXPECT_LT(fs::file_size(path), 100000u) << "100000 equal doubles must compress";
+  h5::File f = h5::File::open(path);
+  EXPECT_EQ(f.string_attribute("text"), "h\u00e9llo\nworld");
+  EXPECT_EQ(f.string_attribute("empty"), "");
+  EXPECT_EQ(f.double_attribute("real"), 0.1);
+  EXPECT_EQ(f.int64_attribute("int"), -42);
+  EXPECT_EQ(f.double_attribute("int"), -42.0);
+  EXPECT_EQ(f.uint64_attribute("uint"), 18446744073709551615ull);
+  EXPECT_THROW(f.double_attribute("uint"), h5::Error); // 2^64 - 1 is not a double
+  EXPECT_EQ(f.attribute_kind("text"), h5::AttributeKind::text);
+  EXPECT_EQ(f.attribute_kind("real"), h5::AttributeKind::real);
+  EXPECT_EQ(f.attribute_kind("int"), h5::AttributeKind::integer);
+  const h5::Group g = f.open_group("g");
+  EXPECT_EQ(g.link_names(), (std::vector<std::string>{"z_big", "small", "i64", "u64", "u32", "u16", "u8", "vec",
+                                                      "empty", "empty_vec"}));
+  EXPECT_TRUE(same_bits(g.open_dataset("z_big").read_double(), big));
+  EXPECT_EQ(g.open_dataset("z_big").string_attribute("units"), "m");
+  EXPECT_TRUE(same_bits(g.open_dataset("small").read_double(), small));
+  EXPECT_TRUE(same_bits(g.open_dataset("i64").read_int64(), i64));
+  EXPECT_TRUE(same_bits(g.open_dataset("u64").read_uint64(), u64));
+  EXPECT_TRUE(same_bits(g.open_dataset("u32").read_uint32(), u32));
+  EXPECT_TRUE(same_bits(g.open_dataset("u16").read_uint16(), u16));
+  EXPECT_TRUE(same_bits(g.open_dataset("u8").read_uint8(), u8));
+  EXPECT_TRUE(same_bits(g.open_dataset("vec").read_vec3(), vec));
+  EXPECT_EQ(g.open_dataset("vec").shape(), (std::vector<std::uint64_t>{700, 3}));
+  EXPECT_TRUE(g.open_dataset("empty").read_double().empty());
+  EXPECT_TRUE(g.open_dataset("empty_vec").read_vec3().empty());
+  // No silent conversions; messages name the file and the object.
+  try {
+    (void)g.open_dataset("u16").read_uint8();
+    FAIL() << "expected h5::Error";
+  } catch (const h5::Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path.string()), std::string::npos) << what;
+    EXPECT_NE(what.find("/g/u16"), std::string::npos) << what;
+    EXPECT_NE(what.find("expected uint8"), std::string::npos) << what;
+  }
+  EXPECT_THROW((void)g.open_dataset("vec").read_double(), h5::Error);
+  EXPECT_THROW((void)g.open_dataset("small").read_vec3(), h5::Error);
+  EXPECT_THROW((void)g.open_dataset("missing"), h5::Error);
+  EXPECT_THROW((void)f.string_attribute("real"), h5::Error);
+  EXPECT_THROW((void)f.string_attribute("missing"), h5::Error);
+}
+
+TEST_F(Hdf5Io, TraceRoundTripKeepsOrderUnitsAndAttributes) {
+  Trace t;
+  t.add("time", {0.0, 1e-7, 2e-7}, "s");
+  t.add("F_z", {1.0 / 3.0, -2.5e-12, 0.0}, "N");
+  t.add("contacts", {0, 10, 12});
+  t.text_attributes["config"] = "[run]\ndt = 1e-7 # comment\n";
+  t.number_attributes["dt"] = 1e-7;
+  t.number_attributes["seed"] = 42;
+  const fs::path path = dir / "trace.h5";
+  write_trace(path, t);
+  const Trace r = read_trace(path);
+  EXPECT_EQ(r.names, t.names);
+  ASSERT_EQ(r.columns.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_TRUE(same_bits(r.columns[k], t.columns[k]));
+  EXPECT_EQ(r.units, t.units);
+  EXPECT_EQ(r.text_attributes.at("config"), t.text_attributes.at("config"));
+  EXPECT_EQ(r.text_attributes.at("program_version"), std::string(dosator::version));
+  EXPECT_EQ(r.number_attributes, t.number_attributes);
+  EXPECT_EQ(r.column("F_z")[0], 1.0 / 3.0);
+
+  write_trace_csv(dir / "trace.csv", t);
+  EXPECT_EQ(slurp(dir / "trace.csv"), "time,F_z,contacts\n"
+                                      "0,0.33333333333333331,0\n"
+                                      "9.9999999999999995e-08,-2.4999999999999998e-12,10\n"
+                                      "1.9999999999999999e-07,0,12\n");
+  EXPECT_TRUE(no_temp_files(dir));
+}
+
+TEST_F(Hdf5Io, TraceRejectsBadInputAndForeignFiles) {
+  Trace bad;
+  bad.add("a,b", {1.0});
+  EXPECT_THROW(write_trace(dir / "x.h5", bad), std::invalid_argument);
+  Trace ragged;
+  ragged.add("a", {1.0, 2.0});
+  ragged.add("b", {1.0});
+  EXPECT_THROW(write_trace(dir / "x.h5", ragged), std::invalid_argument);
+  EXPECT_THROW(write_trace_csv(dir / "x.csv", ragged), std::invalid_argument);
+  Trace reserved;
+  reserved.text_attributes["format"] = "mine";
+  EXPECT_THROW(write_trace(dir / "x.h5", reserved), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(dir / "x.h5"));
+
+  EXPECT_THROW(read_trace(dir / "missing.h5"), InputError);
+  spit(dir / "text.h5", "not an HDF5 file\n");
+  try {
+    read_trace(dir / "text.h5");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find((dir / "text.h5").string()), std::string::npos) << e.what();
+  }
+  write_hdf5_atomically(dir / "foreign.h5", [](h5::File& f) { f.create_group("trace"); });
+  EXPECT_THROW(read_trace(dir / "foreign.h5"), InputError);
+  Simulation::State empty;
+  write_state(dir / "state.h5", empty);
+  EXPECT_THROW(read_trace(dir / "state.h5"), InputError); // a state file is not a trace
+}
+
+TEST_F(Hdf5Io, StateRoundTripContinuesBitwiseIdentically) {
+  Simulation a = make_simulation();
+  a.run(600);
+  // The saved state must exercise everything: rebuilds, pair and wall contacts with history.
+  const Simulation::State saved = a.state();
+  EXPECT_GT(saved.list.builds, 1);
+  std::size_t springs = 0, plastic = 0, wall_springs = 0;
+  for (const auto& h : saved.list.history) {
+    springs += norm(h.spring) > 0;
+    plastic += h.delta_max > 0;
+  }
+  for (const auto& h : saved.wall_history.at(0)) wall_springs += norm(h.spring) > 0;
+  EXPECT_GT(springs, 20u);
+  EXPECT_GT(plastic, 20u);
+  EXPECT_GT(wall_springs, 5u);
+
+  const fs::path path = dir / "checkpoint.h5";
+  write_state(path, saved, {{"config", "[bed]\nparticles = 320\n"}}, {{"seed", 12345}});
+  EXPECT_TRUE(no_temp_files(dir));
+  std::map<std::string, std::string> text;
+  std::map<std::string, double> numbers;
+  const Simulation::State loaded = read_state(path, &text, &numbers);
+  expect_same_state(saved, loaded);
+  EXPECT_EQ(text.at("config"), "[bed]\nparticles = 320\n");
+  EXPECT_EQ(text.at("program_version"), std::string(dosator::version));
+  EXPECT_EQ(numbers.at("seed"), 12345.0);
+  EXPECT_EQ(numbers.count("time"), 0u); // reserved, part of the state
+
+  Simulation b = make_simulation();
+  b.restore(read_state(path));
+  a.run(200);
+  b.run(200);
+  expect_same_state(a.state(), b.state());
+  EXPECT_EQ(b.step_count(), 800);
+}
+
+TEST_F(Hdf5Io, StateRejectsForeignTruncatedCorruptAndInconsistentFiles) {
+  Simulation sim = make_simulation();
+  sim.run(300);
+  const Simulation::State s = sim.state();
+  const fs::path path = dir / "state.h5";
+  write_state(path, s);
+  const std::string bytes = slurp(path);
+
+  // Not a dosator state: plain text, a trace, an HDF5 file of someone else's.
+  spit(dir / "text.h5", "hello");
+  EXPECT_THROW(read_state(dir / "text.h5"), InputError);
+  Trace t;
+  t.add("time", {0.0});
+  write_trace(dir / "trace.h5", t);
+  EXPECT_THROW(read_state(dir / "trace.h5"), InputError);
+  write_hdf5_atomically(dir / "foreign.h5", [](h5::File& f) { f.set_string_attribute("format", "netcdf"); });
+  EXPECT_THROW(read_state(dir / "foreign.h5"), InputError);
+
+  // Truncated at several lengths: always an exception naming the file, never a crash.
+  for (double fraction : {0.0, 0.01, 0.3, 0.5, 0.9, 0.999}) {
+    spit(dir / "cut.h5", bytes.substr(0, static_cast<std::size_t>(fraction * static_cast<double>(bytes.size()))));
+    try {
+      (void)read_state(dir / "cut.h5");
+      ADD_FAILURE() << "truncated to " << fraction << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("cut.h5"), std::string::npos) << e.what();
+    }
+  }
+  // Corrupted blocks (metadata and data are checksummed): an exception, or -- where the block hit unused
+  // space -- the intact state. Never a crash or a silently different state.
+  int detected = 0;
+  const std::size_t blocks = 40;
+  for (std::size_t k = 0; k < blocks; ++k) {
+    std::string damaged = bytes;
+    const std::size_t at = k * (bytes.size() - 32) / blocks;
+    for (std::size_t b = 0; b < 32; ++b) damaged[at + b] = static_cast<char>(damaged[at + b] ^ 0x5A);
+    spit(dir / "bad.h5", damaged);
+    try {
+      expect_same_state(s, read_state(dir / "bad.h5"));
+    } catch (const InputError&) {
+      ++detected;
+    }
+  }
+  EXPECT_GT(detected, static_cast<int>(blocks) / 4); // 22 of 40 when written (the rest hit free space)
+
+  // Structurally valid HDF5 but inconsistent contents: rejected before it can reach restore().
+  Simulation::State broken = s;
+  broken.list.partner.at(0) = static_cast<std::uint32_t>(s.particles.size());
+  write_state(dir / "broken.h5", broken);
+  EXPECT_THROW(read_state(dir / "broken.h5"), InputError);
+  broken = s;
+  broken.particles.mass.pop_back();
+  write_state(dir / "broken.h5", broken);
+  EXPECT_THROW(read_state(dir / "broken.h5"), InputError);
+  broken = s;
+  broken.wall_history.at(0).pop_back();
+  write_state(dir / "broken.h5", broken);
+  EXPECT_THROW(read_state(dir / "broken.h5"), InputError);
+}
+
+TEST_F(Hdf5Io, WritesAreAtomic) {
+  Simulation::State s;
+  s.time = 1.0;
+  // Into a directory that does not exist: an exception, nothing left behind.
+  const fs::path missing = dir / "no_such_dir" / "state.h5";
+  EXPECT_ANY_THROW(write_state(missing, s));
+  EXPECT_FALSE(fs::exists(dir / "no_such_dir"));
+  EXPECT_TRUE(no_temp_files(dir));
+
+  // A failure half-way through the content: the previous file stays as it was, the temporary file is gone.
+  const fs::path path = dir / "state.h5";
+  write_state(path, s);
+  const std::string before = slurp(path);
+  EXPECT_THROW(write_hdf5_atomically(path,
+                                     [](h5::File& f) {
+                                       f.set_string_attribute("format", "dosator-state");
+                                       f.create_group("particles").write("radius", std::vector<double>(1000, 1.0));
+                                       throw std::runtime_error("disk full (simulated)");
+                                     }),
+               std::runtime_error);
+  EXPECT_EQ(slurp(path), before);
+  EXPECT_TRUE(no_temp_files(dir));
+  EXPECT_EQ(read_state(path).time, 1.0);
+
+  // An HDF5-level failure (writing a dataset twice) also leaves the destination untouched.
+  EXPECT_THROW(write_hdf5_atomically(path,
+                                     [](h5::File& f) {
+                                       f.write("x", std::vector<double>{1.0});
+                                       f.write("x", std::vector<double>{2.0});
+                                     }),
+               h5::Error);
+  EXPECT_EQ(slurp(path), before);
+  EXPECT_TRUE(no_temp_files(dir));
+}

@@ -1,0 +1,267 @@
+// Neighbour list: equality with the O(N^2) reference on random packings, the slab ownership invariant the
+// deterministic force loop relies on, validity between rebuilds, and contact history carried over a
+// rebuild that reverses the pair's orientation.
+#include "dosator/neighbour_list.hpp"
+#include "dosator/packing.hpp"
+#include "dosator/simulation.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <utility>
+#include <vector>
+
+using namespace dosator;
+
+namespace {
+
+using PairSet = std::set<std::pair<std::uint64_t, std::uint64_t>>;
+
+double draw_radius(Random& rng) {
+  const SizeDistribution psd = thesis_size_distribution();
+  double total = 0.0;
+  for (double f : psd.number_fractions) total += f;
+  double u = rng.uniform() * total;
+  for (std::size_t k = 0; k < psd.diameters.size(); ++k) {
+    if (u < psd.number_fractions[k]) return 0.5 * psd.diameters[k];
+    u -= psd.number_fractions[k];
+  }
+  return 0.5 * psd.diameters.back();
+}
+
+// Uniform random centres (overlaps allowed: the list is pure geometry). On periodic axes a few centres
+// lie up to 20 um outside the box, as they do between rebuilds, so that the wrap is exercised.
+Particles random_particles(std::size_t n, const Box& box, const Vec3& open_extent, std::uint64_t seed) {
+  Random rng(seed);
+  Particles p;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double r = draw_radius(rng);
+    Vec3 x;
+    for (int a = 0; a < 3; ++a) {
+      x[a] = box.periodic[a] ? box.lo[a] - 2e-5 + (box.length(a) + 4e-5) * rng.uniform()
+                             : open_extent[a] * rng.uniform();
+    }
+    p.add(x, r, 1539.0);
+  }
+  return p;
+}
+
+PairSet list_pairs(const NeighbourList& list, const Particles& p, std::size_t& count) {
+  PairSet s;
+  count = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+      const std::uint64_t a = p.id[i], b = p.id[list.partner[e]];
+      s.insert({std::min(a, b), std::max(a, b)});
+      ++count;
+    }
+  return s;
+}
+
+PairSet brute_pairs(const Particles& p, const Box& box, double skin) {
+  PairSet s;
+  for (const auto& [i, j] : brute_force_pairs(p, box, skin))
+    s.insert({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])});
+  return s;
+}
+
+// Slab ownership: rows of slab s only name partners in slab s or the next one (cyclically on a periodic
+// x ring, which then has an even count >= 4), so even slabs never share a particle, nor odd ones.
+void check_slab_invariant(const NeighbourList& list, const Box& box, std::size_t n) {
+  const std::size_t slabs = list.slab_count();
+  ASSERT_GE(slabs, 1u);
+  ASSERT_EQ(list.slab_start.front(), 0u);
+  ASSERT_EQ(list.slab_start.back(), n);
+  std::vector<std::size_t> slab_of(n);
+  for (std::size_t s = 0; s < slabs; ++s)
+    for (std::uint32_t i = list.slab_start[s]; i < list.slab_start[s + 1]; ++i) slab_of[i] = s;
+  const bool ring = box.periodic[0] && slabs > 1;
+  if (ring) {
+    EXPECT_TRUE(slabs % 2 == 0 && slabs >= 4) << slabs << " slabs on a periodic ring";
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+      const std::size_t si = slab_of[i], sj = slab_of[list.partner[e]];
+      const std::size_t next = ring ? (si + 1) % slabs : si + 1;
+      ASSERT_TRUE(sj == si || sj == next) << "row in slab " << si << " names a partner in slab " << sj;
+      ASSERT_NE(list.partner[e], i) << "self pair";
+    }
+}
+
+} // namespace
+
+// Protects the cell-list search: on random packings of the thesis PSD (3 seeds x 2 densities x 3 skins x
+// 4 box widths, periodic x-y / open z) the listed pairs equal the brute-force pairs exactly (sets of ids,
+// each pair listed once), and the slab invariant holds. Geometry with the same formula: no tolerance.
+TEST(NeighbourList, EqualsBruteForceOnPeriodicRandomPackings) {
+  omp_set_num_threads(1); // the list build is OpenMP-parallel; serial on the shared 2-core test machine
+  int configurations = 0;
+  for (std::uint64_t seed : {1u, 2u, 3u})
+    for (double width : {8.5e-4, 1.05e-3, 1.3e-3, 2.0e-3}) // 3 to 9 cells of 220-280 um (odd -> even)
+      for (double fraction : {0.15, 0.6})
+        for (double skin : {0.0, 1e-5, 6e-5}) {
+          Box box;
+          box.lo = {-1e-4, 2e-4, 0.0};
+          box.hi = {-1e-4 + width, 2e-4 + 1.1 * width, 1.0};
+          box.periodic = {true, true, false};
+          const double height = 8e-4;
+          const double volume = width * 1.1 * width * height;
+          const auto n = static_cast<std::size_t>(fraction * volume / 2.4e-12);
+          Particles p = random_particles(n, box, {0, 0, height}, seed * 1000 + configurations);
+          NeighbourList list;
+          std::vector<std::uint32_t> new_to_old;
+          rebuild_neighbour_list(p, box, skin, list, new_to_old);
+          for (const Vec3& x : p.position) { // wrapped into the box
+            ASSERT_GE(x.x, box.lo.x);
+            ASSERT_LT(x.x, box.hi.x);
+            ASSERT_GE(x.y, box.lo.y);
+            ASSERT_LT(x.y, box.hi.y);
+          }
+          std::size_t count = 0;
+          const PairSet listed = list_pairs(list, p, count);
+          const PairSet reference = brute_pairs(p, box, skin);
+          ASSERT_GT(reference.size(), 0u);
+          EXPECT_EQ(count, listed.size()) << "a pair is listed twice";
+          EXPECT_EQ(listed, reference) << "seed " << seed << " width " << width << " fraction " << fraction
+                                       << " skin " << skin << " n " << n;
+          check_slab_invariant(list, box, p.size());
+          ++configurations;
+        }
+  EXPECT_EQ(configurations, 72);
+}
+
+// Protects the open-box grid (bounds from the particles, clipped stencil) and the fully periodic case.
+TEST(NeighbourList, EqualsBruteForceInOpenAndFullyPeriodicBoxes) {
+  omp_set_num_threads(1);
+  for (std::uint64_t seed : {11u, 12u})
+    for (double skin : {0.0, 2e-5})
+      for (bool periodic : {false, true}) {
+        Box box;
+        box.lo = {0, 0, 0};
+        box.hi = {1.2e-3, 1.0e-3, 1.1e-3};
+        box.periodic = {periodic, periodic, periodic};
+        Particles p = random_particles(900, box, box.hi, seed);
+        NeighbourList list;
+        std::vector<std::uint32_t> new_to_old;
+        rebuild_neighbour_list(p, box, skin, list, new_to_old);
+        std::size_t count = 0;
+        const PairSet listed = list_pairs(list, p, count);
+        const PairSet reference = brute_pairs(p, box, skin);
+        ASSERT_GT(reference.size(), 100u);
+        EXPECT_EQ(count, listed.size());
+        EXPECT_EQ(listed, reference) << "seed " << seed << " skin " << skin << " periodic " << periodic;
+        check_slab_invariant(list, box, p.size());
+        // new_to_old is a permutation that maps the sorted particles to their former indices (ids here)
+        std::vector<std::uint32_t> sorted = new_to_old;
+        std::sort(sorted.begin(), sorted.end());
+        for (std::size_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], k);
+        for (std::size_t k = 0; k < p.size(); ++k) ASSERT_EQ(p.id[k], new_to_old[k]);
+      }
+}
+
+// Protects the Verlet criterion: between rebuilds (rebuild when a particle moved skin/2) every touching
+// pair is in the list, at every step of a moving, colliding system.
+TEST(NeighbourList, CoversAllContactsBetweenRebuilds) {
+  Box box;
+  box.lo = {0, 0, 0};
+  box.hi = {1.2e-3, 1.2e-3, 1.0};
+  box.periodic = {true, true, false};
+  SimulationSettings s;
+  s.threads = 1; // serial: the 2-core test machine is shared (see Determinism for 2 threads)
+  s.dt = 1e-7;
+  s.gravity = {};
+  s.skin = 1e-5;
+  Simulation sim(box, s, {Material{}});
+  Random rng(5);
+  Particles init = random_particles(200, box, {0, 0, 6e-4}, 99);
+  for (std::size_t k = 0; k < init.size(); ++k) {
+    auto u = [&] { return 2.0 * rng.uniform() - 1.0; };
+    sim.particles().add(init.position[k], init.radius[k], 1539.0, 0, 0.5 * Vec3{u(), u(), u()});
+  }
+  sim.prepare();
+  std::size_t checked = 0;
+  for (int step = 0; step < 120; ++step) {
+    sim.step();
+    const Particles& p = sim.particles();
+    std::size_t count = 0;
+    const PairSet listed = list_pairs(sim.neighbour_list(), p, count);
+    for (const auto& pr : brute_pairs(p, box, 0.0)) {
+      ASSERT_TRUE(listed.count(pr)) << "touching pair " << pr.first << "-" << pr.second << " missing at step "
+                                    << step;
+      ++checked;
+    }
+  }
+  EXPECT_GT(sim.neighbour_list().builds, 3);
+  EXPECT_GT(checked, 1000u);
+}
+
+namespace {
+
+struct CarryRun {
+  std::vector<Vec3> spring_a;   // spring of A relative to B, per step
+  std::vector<bool> a_first;    // A sorted before B, per step
+  long builds = 0;
+  Vec3 spring_b;                // final spring of B relative to A
+};
+
+// Pair A-B in a settled Luding contact (delta = -f0/k1, F_n = 0), normal at 45 deg in the x-z plane,
+// both carried along +x at 1 m/s with a relative tangential velocity along y. B is added first and both
+// start in cell column 0, so B is sorted first; when B crosses into column 1, A is sorted first.
+CarryRun run_carry(double skin, int steps) {
+  const double L = std::ldexp(1.0, -9);
+  Box box;
+  box.lo = {0, 0, 0};
+  box.hi = {L, L, 1.0};
+  box.periodic = {true, true, false};
+  SimulationSettings s;
+  s.threads = 1; // serial: the 2-core test machine is shared (see Determinism for 2 threads)
+  s.dt = 1e-7;
+  s.gravity = {};
+  s.skin = skin;
+  Simulation sim(box, s, {Material{}});
+  const double r = 1e-4, delta = 1e-7; // k1 delta + f0 = 0 with the default k1 = 100, f0 = -1e-5
+  const double c = (2.0 * r - delta) / std::sqrt(2.0);
+  const Vec3 xb{2.3e-4, 1e-3, 5e-4}, xa = xb + Vec3{-c, 0.0, c};
+  sim.particles().add(xb, r, 1539.0, 0, {1.0, -1e-3, 0.0}); // id 0 = B
+  sim.particles().add(xa, r, 1539.0, 0, {1.0, 1e-3, 0.0});  // id 1 = A
+  sim.prepare();
+  CarryRun out;
+  for (int k = 0; k < steps; ++k) {
+    sim.step();
+    const Particles& p = sim.particles();
+    const std::size_t ia = p.id[0] == 1 ? 0 : 1, ib = 1 - ia;
+    out.spring_a.push_back(sim.pair_history(ia, ib).spring);
+    out.a_first.push_back(ia < ib);
+    if (k == steps - 1) out.spring_b = sim.pair_history(ib, ia).spring;
+  }
+  out.builds = sim.neighbour_list().builds;
+  return out;
+}
+
+} // namespace
+
+// Protects the history carry-over at a rebuild, including a rebuild that reverses the pair's (i, j)
+// orientation (the stored spring must then be negated): the spring seen from A equals, bitwise, that of
+// a run whose larger skin never rebuilds (one pair: both runs do the same arithmetic up to exact sign
+// flips), and it has the sign of A's relative tangential motion (+y).
+TEST(NeighbourList, HistorySurvivesRebuildWithOrientationFlip) {
+  const int steps = 300;
+  const CarryRun rebuilt = run_carry(2e-5, steps);  // rebuilds every 1e-5 m = 100 steps
+  const CarryRun reference = run_carry(2e-4, steps); // no rebuild within 3e-5 m
+  EXPECT_EQ(reference.builds, 1);
+  EXPECT_GE(rebuilt.builds, 3);
+  bool flipped = false;
+  for (int k = 1; k < steps; ++k) flipped = flipped || rebuilt.a_first[k] != rebuilt.a_first[k - 1];
+  EXPECT_TRUE(flipped) << "the test must exercise a rebuild that swaps the pair's order";
+  for (int k = 0; k < steps; ++k)
+    for (int a = 0; a < 3; ++a) ASSERT_EQ(rebuilt.spring_a[k][a], reference.spring_a[k][a]) << "step " << k;
+  // After 10 steps (11 increments, counting the one at prepare()) the spring is ~ 11 dt * 2 mm/s along +y
+  // (the tangential oscillation, period ~210 steps, has bent it by ~1.5% only).
+  EXPECT_GT(rebuilt.spring_a[9].y, 0.8 * 11 * 1e-7 * 2e-3);
+  EXPECT_LT(rebuilt.spring_a[9].y, 1.25 * 11 * 1e-7 * 2e-3);
+  const Vec3 last = rebuilt.spring_a.back();
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(rebuilt.spring_b[a], -last[a]);
+}
