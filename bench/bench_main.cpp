@@ -1,0 +1,281 @@
+// dosator_bench: Google Benchmark suite for the engine's hot paths on a dense random packing of the
+// thesis PSD (dense_random_packing, phi = 0.58, fully periodic cube, seed 1). See RESULTS.md.
+//
+//   BM_Step<model>/N/threads     Simulation::step() with dt = 1e-9 s and gravity 0: the whole step
+//                                (two half kicks, drift, needs_rebuild, force zeroing, pair loop); the
+//                                bed barely moves, so no list rebuild happens in the timed steps
+//                                (counter `rebuilds` says so).
+//   BM_PairLoop<model>/N         the pair loop alone, serial: HertzLaw/LudingLaw::evaluate over the
+//                                engine's NeighbourList in the order Simulation::pair_forces uses (even
+//                                slabs, then odd). Checked bitwise against Simulation's t = 0 forces at
+//                                set-up, so it cannot drift from the engine silently.
+//   BM_Rebuild/N/threads/carry   rebuild_neighbour_list at the engine's default skin (r_min / 4);
+//                                carry = 1 passes the previous list (history carried over, the path
+//                                Simulation takes), 0 a fresh one.
+//
+// Counters (rates are per second of wall time): particle_steps/s, entries/s (list entries visited),
+// contacts/s (touching pairs evaluated), entries/particle, contacts/particle (touching pairs / N; the
+// coordination number is twice that), bytes/particle (capacities of the particle arrays and the
+// neighbour list after set-up / N; the rebuild's transient buffers are not counted).
+#include "dosator/contact/contact_law.hpp"
+#include "dosator/neighbour_list.hpp"
+#include "dosator/packing.hpp"
+#include "dosator/simulation.hpp"
+
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <stdexcept>
+
+namespace {
+
+using namespace dosator;
+
+struct Bed {
+  Particles particles;
+  Box box;
+  PackingReport report;
+};
+
+// One packing per N for the whole process (generation takes ~0.3 s at 10^4, ~3 s at 10^5).
+const Bed& bed(std::size_t n) {
+  static std::map<std::size_t, std::unique_ptr<Bed>> cache;
+  auto& slot = cache[n];
+  if (!slot) {
+    slot = std::make_unique<Bed>();
+    slot->particles = dense_random_packing(n, thesis_size_distribution(), 0.58, 1, slot->box, 1539.0,
+                                           &slot->report);
+    const PackingReport& r = slot->report;
+    std::fprintf(stderr,
+                 "# packing N=%zu: L=%.4f mm phi=%.4f Z=%.3f mean overlap %.3g <R> max %.3g <R>, "
+                 "%d sweeps, %.2f s\n",
+                 n, r.box_length * 1e3, r.solid_fraction, r.coordination, r.mean_overlap / r.mean_radius,
+                 r.max_overlap / r.mean_radius, r.iterations, r.seconds);
+  }
+  return *slot;
+}
+
+template <class T>
+double capacity_bytes(const std::vector<T>& v) {
+  return static_cast<double>(v.capacity() * sizeof(T));
+}
+
+double particle_bytes(const Particles& p) {
+  return capacity_bytes(p.position) + capacity_bytes(p.velocity) + capacity_bytes(p.angular_velocity) +
+         capacity_bytes(p.force) + capacity_bytes(p.torque) + capacity_bytes(p.radius) +
+         capacity_bytes(p.mass) + capacity_bytes(p.inverse_mass) + capacity_bytes(p.inverse_inertia) +
+         capacity_bytes(p.material) + capacity_bytes(p.id);
+}
+
+double list_bytes(const NeighbourList& l) {
+  return capacity_bytes(l.row_start) + capacity_bytes(l.partner) + capacity_bytes(l.history) +
+         capacity_bytes(l.slab_start) + capacity_bytes(l.position_at_build);
+}
+
+double default_skin(const Particles& p) {
+  double r_min = std::numeric_limits<double>::infinity();
+  for (double r : p.radius) r_min = std::min(r_min, r);
+  return 0.25 * r_min; // Simulation::prepare()'s default
+}
+
+SimulationSettings bench_settings(ContactModelKind model, int threads) {
+  SimulationSettings s;
+  s.model = model;
+  s.dt = 1e-9;
+  s.gravity = {0, 0, 0};
+  s.threads = threads;
+  return s;
+}
+
+void set_threads(int threads) {
+  // The OpenMP team size is process-global: set it for every benchmark, not only when > 0.
+  omp_set_num_threads(threads);
+}
+
+template <ContactModelKind Model>
+void BM_Step(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  const Bed& b = bed(n);
+  set_threads(threads);
+  Simulation sim(b.box, bench_settings(Model, threads), {Material{}});
+  sim.particles() = b.particles;
+  sim.prepare();
+  const long builds0 = sim.neighbour_list().builds;
+  const double entries = static_cast<double>(sim.neighbour_list().pair_count());
+  const double contacts = static_cast<double>(sim.contact_count());
+  const double bytes = particle_bytes(sim.particles()) + list_bytes(sim.neighbour_list());
+  for (auto _ : state) {
+    sim.step();
+  }
+  const double dn = static_cast<double>(n);
+  state.counters["particle_steps/s"] = benchmark::Counter(dn, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["entries/s"] = benchmark::Counter(entries, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["contacts/s"] =
+      benchmark::Counter(static_cast<double>(sim.contact_count()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["entries/particle"] = entries / dn;
+  state.counters["contacts/particle"] = contacts / dn;
+  state.counters["bytes/particle"] = bytes / dn;
+  state.counters["rebuilds"] = static_cast<double>(sim.neighbour_list().builds - builds0);
+}
+
+// The pair loop of Simulation::pair_forces, serial, on a copy of the engine's list.
+template <class Law>
+std::size_t pair_loop(Particles& p, NeighbourList& list, const Box& box,
+                      const typename Law::Parameters& params, double dt) {
+  const Vec3 half = box.half_length(), full = box.full_length();
+  const std::size_t slabs = list.slab_count();
+  std::size_t touching = 0;
+  for (std::size_t phase = 0; phase < 2; ++phase)
+    for (std::size_t s = phase; s < slabs; s += 2)
+      for (std::uint32_t i = list.slab_start[s]; i < list.slab_start[s + 1]; ++i) {
+        const Vec3 xi = p.position[i], vi = p.velocity[i], wi = p.angular_velocity[i];
+        const double ri = p.radius[i], mi = p.mass[i];
+        Vec3 fi{}, ti{};
+        for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+          const std::uint32_t j = list.partner[e];
+          const Vec3 d = minimum_image(xi - p.position[j], half, full);
+          const double rj = p.radius[j];
+          const double sum_r = ri + rj;
+          const double dist2 = dot(d, d);
+          ContactHistory& h = list.history[e];
+          if (dist2 >= sum_r * sum_r) {
+            h = ContactHistory{};
+            continue;
+          }
+          ++touching;
+          const double dist = std::sqrt(dist2);
+          PairKinematics k;
+          k.normal = (1.0 / dist) * d;
+          k.overlap = sum_r - dist;
+          k.effective_radius = ri * rj / sum_r;
+          const double mj = p.mass[j];
+          k.effective_mass = mi * mj / (mi + mj);
+          k.relative_velocity =
+              contact_relative_velocity(vi, wi, ri, p.velocity[j], p.angular_velocity[j], rj, k.normal);
+          const ContactForce c = Law::evaluate(k, params, h, dt);
+          const Vec3 lever = cross(k.normal, c.tangential);
+          fi += c.force;
+          ti -= ri * lever;
+          p.force[j] -= c.force;
+          p.torque[j] -= rj * lever;
+        }
+        p.force[i] += fi;
+        p.torque[i] += ti;
+      }
+  return touching;
+}
+
+void zero_forces(Particles& p) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.force[i] = (-0.0 * p.mass[i]) * p.velocity[i]; // as compute_forces with drag_rate = 0
+    p.torque[i] = {};
+  }
+}
+
+template <ContactModelKind Model>
+void BM_PairLoop(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const Bed& b = bed(n);
+  set_threads(1);
+  Simulation sim(b.box, bench_settings(Model, 1), {Material{}});
+  sim.particles() = b.particles;
+  sim.prepare(); // list built with fresh history, forces at t = 0
+  Particles p = sim.particles();
+  NeighbourList list = sim.neighbour_list();
+  for (auto& h : list.history) h = ContactHistory{};
+  const Material mat{};
+  using Law = std::conditional_t<Model == ContactModelKind::hertz, HertzLaw, LudingLaw>;
+  typename Law::Parameters params;
+  if constexpr (Model == ContactModelKind::hertz) params = mix_hertz(mat.hertz, mat.hertz, false, mat.density);
+  else params = mix_luding(mat.luding, mat.luding, false);
+  const double dt = sim.settings().dt;
+  zero_forces(p);
+  const std::size_t touching = pair_loop<Law>(p, list, b.box, params, dt);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(p.force[i] == sim.particles().force[i]) || !(p.torque[i] == sim.particles().torque[i]) ||
+        touching != sim.contact_count()) {
+      state.SkipWithError("pair-loop replica disagrees with Simulation::pair_forces");
+      return;
+    }
+  for (auto _ : state) {
+    zero_forces(p);
+    benchmark::DoNotOptimize(pair_loop<Law>(p, list, b.box, params, dt));
+    benchmark::ClobberMemory();
+  }
+  const double dn = static_cast<double>(n);
+  const double entries = static_cast<double>(list.pair_count());
+  state.counters["particle_steps/s"] = benchmark::Counter(dn, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["entries/s"] = benchmark::Counter(entries, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["contacts/s"] =
+      benchmark::Counter(static_cast<double>(touching), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["entries/particle"] = entries / dn;
+  state.counters["contacts/particle"] = static_cast<double>(touching) / dn;
+}
+
+void BM_Rebuild(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  const bool carry = state.range(2) != 0;
+  const Bed& b = bed(n);
+  set_threads(threads);
+  Particles p = b.particles;
+  const double skin = default_skin(p);
+  NeighbourList list;
+  std::vector<std::uint32_t> new_to_old;
+  rebuild_neighbour_list(p, b.box, skin, list, new_to_old);
+  for (auto _ : state) {
+    if (carry) {
+      rebuild_neighbour_list(p, b.box, skin, list, new_to_old);
+    } else {
+      NeighbourList fresh;
+      rebuild_neighbour_list(p, b.box, skin, fresh, new_to_old);
+      benchmark::DoNotOptimize(fresh.partner.data());
+    }
+  }
+  const double dn = static_cast<double>(n);
+  const double entries = static_cast<double>(list.pair_count());
+  state.counters["particles/s"] = benchmark::Counter(dn, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["entries/s"] = benchmark::Counter(entries, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["entries/particle"] = entries / dn;
+  state.counters["bytes/particle"] = (particle_bytes(p) + list_bytes(list)) / dn;
+}
+
+void step_args(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"N", "threads"});
+  for (long n : {10000L, 100000L})
+    for (long t : {1L, 2L}) b->Args({n, t});
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
+} // namespace
+
+BENCHMARK(BM_Step<ContactModelKind::hertz>)->Apply(step_args)->Name("BM_Step/hertz");
+BENCHMARK(BM_Step<ContactModelKind::luding>)->Apply(step_args)->Name("BM_Step/luding");
+BENCHMARK(BM_PairLoop<ContactModelKind::hertz>)
+    ->Name("BM_PairLoop/hertz")
+    ->ArgName("N")
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_PairLoop<ContactModelKind::luding>)
+    ->Name("BM_PairLoop/luding")
+    ->ArgName("N")
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_Rebuild)
+    ->ArgNames({"N", "threads", "carry"})
+    ->ArgsProduct({{10000, 100000}, {1, 2}, {1}})
+    ->Args({10000, 1, 0})
+    ->Args({100000, 1, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+BENCHMARK_MAIN();
