@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <unistd.h>
 
 #ifndef DOSATOR_SCRIPT_DIR
 #define DOSATOR_SCRIPT_DIR ""
@@ -23,6 +24,9 @@
 namespace {
 
 std::atomic<bool> stop_requested{false};
+// Progress lines: rewritten in place on a terminal; on a pipe or file (CI logs) one line every 30 s.
+const bool progress_tty = ::isatty(STDERR_FILENO) != 0;
+const char* progress_end() { return progress_tty ? "   \r" : "\n"; }
 extern "C" void on_signal(int /*sig*/) { stop_requested.store(true); }
 
 std::string format_duration(double s) {
@@ -53,10 +57,10 @@ int run_bed(const std::string& file, const std::vector<std::string>& sets, const
   dosator::BedReport report;
   dosator::Simulation sim = dosator::create_bed(c, report, [&](double t, double rms, double rate) {
     if (!quiet)
-      std::fprintf(stderr, "\rdosator bed: t = %7.2f ms, rms speed %.3e m/s (settled below %.1e), %.2f M particle-steps/s   ",
-                   t * 1e3, rms, c.settle_rms_speed, rate / 1e6);
+      std::fprintf(stderr, "dosator bed: t = %7.2f ms, rms speed %.3e m/s (settled below %.1e), %.2f M particle-steps/s%s",
+                   t * 1e3, rms, c.settle_rms_speed, rate / 1e6, progress_end());
   });
-  if (!quiet) std::fprintf(stderr, "\n");
+  if (!quiet && progress_tty) std::fprintf(stderr, "\n");
   dosator::write_state(out, sim.state(), {{"config", c.toml_text}, {"model", std::string(dosator::to_string(c.model))},
                                           {"kind", "bed"}},
                        {{"bed_height", c.height}, {"box_x", c.box_x}, {"box_y", c.box_y},
@@ -75,16 +79,17 @@ int run_dose(const std::string& file, const std::vector<std::string>& sets, cons
   dosator::DoseOptions o;
   o.resume = resume;
   o.stop = &stop_requested;
+  o.progress_seconds = progress_tty ? 2.0 : 30.0;
   if (!quiet)
     o.progress = [](const dosator::DoseProgress& p) {
-      std::fprintf(stderr, "\rdosator dose: t = %7.2f / %.2f ms (%3.0f%%), tube at %.3f mm, chamber %.3f mg, %.2f M particle-steps/s, ETA %s   ",
+      std::fprintf(stderr, "dosator dose: t = %7.2f / %.2f ms (%3.0f%%), tube at %.3f mm, chamber %.3f mg, %.2f M particle-steps/s, ETA %s%s",
                    p.time * 1e3, p.end_time * 1e3, 100 * p.time / p.end_time, p.tube_z * 1e3, p.mass * 1e6,
-                   p.rate / 1e6, format_duration(p.eta_seconds).c_str());
+                   p.rate / 1e6, format_duration(p.eta_seconds).c_str(), progress_end());
     };
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const dosator::DoseOutcome r = dosator::run_dose(c, bed, out, o);
-  if (!quiet) std::fprintf(stderr, "\n");
+  if (!quiet && progress_tty) std::fprintf(stderr, "\n");
   if (r.interrupted) {
     std::cerr << "dosator dose: interrupted at step " << r.steps << "; checkpoint and partial trace written. "
               << "Continue with the same command and --resume.\n";
