@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
-# The main job (README.md): installs what is missing, builds, runs the demo and prints where its
-# trace and plot are. Until the dosator process lands (issue 4) the demo is a single Luding contact:
-# a 160 um lactose particle hitting the dosator floor at 0.8 m/s with the thesis' Table 3 parameters.
+# The main job (README.md): installs what is missing, builds, creates a reduced powder bed, dips the
+# dosator once (Table 4 run 8's process: 2500 cph, d 3.4 mm, cl 2.5 mm, h 5 mm, z_e 0.6 mm, Luding model),
+# and prints where the trace and its plot are. Reduced scale: the thesis' size distribution scaled by 2
+# (3,700 particles instead of ~41,000), so that it runs in a few minutes on 2 cores.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:-$root/out/demo}
 "$root/ci/install-deps.sh"
 "$root/ci/build.sh" "$root/build" >/dev/null
 mkdir -p "$out"
-"$root/build/engine/dosator" contact "$root/engine/examples/luding_wall_impact.toml" --out "$out/luding_wall_impact.csv"
-/usr/bin/python3 "$root/engine/scripts/plot_contact.py" "$out/luding_wall_impact.csv" --out "$out/luding_wall_impact.png" \
-  --title "Luding particle-wall impact, Table 3 parameters"
-echo "demo trace: $out/luding_wall_impact.csv"
-echo "demo plot:  $out/luding_wall_impact.png"
+dosator="$root/build/engine/dosator"
+"$dosator" bed "$root/engine/examples/demo_bed.toml" --out "$out/bed.h5"
+"$dosator" dose "$root/engine/examples/demo_dose.toml" --bed "$out/bed.h5" --out "$out/trace.h5"
+"$dosator" export "$out/trace.h5" --csv --out "$out/trace.csv" >/dev/null
+"$dosator" plot "$out/trace.h5" --out "$out/trace.png" >/dev/null
+echo "demo trace: $out/trace.h5 (CSV: $out/trace.csv)"
+echo "demo plot:  $out/trace.png"
