@@ -131,8 +131,8 @@ void DosatorTube::surface_mesh(int segments, std::vector<Vec3>& vertices,
   const int s = segments;
   vertices.clear();
   triangles.clear();
-  vertices.reserve(static_cast<std::size_t>(4 * s + 1));
-  triangles.reserve(static_cast<std::size_t>(7 * s));
+  vertices.reserve(4 * static_cast<std::size_t>(s) + 1);
+  triangles.reserve(7 * static_cast<std::size_t>(s));
   // Rings: A = (r_i, 0), B = (r_i, cl), C = (r_o, 0), D = (r_o, length); then the piston centre P.
   const double rr[4] = {ri_, ri_, ro_, ro_};
   const double zz[4] = {zb_, zb_ + g_.chamber_length, zb_, zb_ + g_.length};
