@@ -6,6 +6,9 @@
 #include "dosator/error.hpp"
 #include "dosator/hdf5_io.hpp"
 #include "dosator/version.hpp"
+#ifdef DOSATOR_HAVE_VERIFY
+#include "dosator/verification/verification.hpp"
+#endif
 
 #include <CLI/CLI.hpp>
 
@@ -171,6 +174,12 @@ int main(int argc, char** argv) try {
   plot->add_option("TRACE", traces, "trace files (HDF5)")->required();
   plot->add_option("--out", out, "PNG to write")->required();
 
+#ifdef DOSATOR_HAVE_VERIFY
+  std::string report_dir;
+  CLI::App* verify = app.add_subcommand("verify", "Run the verification gate (engine vs analytic references) and write its report");
+  verify->add_option("--report", report_dir, "directory for README.md, CSV traces and PNG plots")->required();
+#endif
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -183,6 +192,9 @@ int main(int argc, char** argv) try {
     if (*dose) return run_dose(input, sets, bed, out, resume, threads, force_dt, quiet);
     if (*exportcmd) return run_export(input, out);
     if (*plot) return run_plot(traces, out);
+#ifdef DOSATOR_HAVE_VERIFY
+    if (*verify) return dosator::verification::write_verification_report(report_dir);
+#endif
   } catch (const dosator::InputError& e) {
     std::cerr << "dosator: error: " << e.what() << "\n";
     return 2;

@@ -1,0 +1,38 @@
+#!/bin/sh
+# Mutation proof: build the engine with a one-line sed-patched copy of the source tree and check that the
+# verification gate catches it (tests that pass on the unpatched tree must fail). Scratch dirs under
+# ${SCRATCH:-/tmp/dosator-mutation}. Usage: nice -n 10 verification/mutation_check.sh
+set -u
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+SCRATCH=${SCRATCH:-/tmp/dosator-mutation}
+mkdir -p "$SCRATCH"
+run_gate() { # $1 = source tree, $2 = build dir; prints the list of failing tests
+  cmake -S "$1" -B "$2" -DCMAKE_BUILD_TYPE=Release -DDOSATOR_BUILD_BENCH=OFF >"$2.configure.log" 2>&1 || { echo "CONFIGURE-FAILED"; return; }
+  cmake --build "$2" -j1 --target verification_tests >"$2.build.log" 2>&1 || { echo "BUILD-FAILED"; return; }
+  "$2/verification/verification_tests" 2>/dev/null | sed -n 's/^\[  FAILED  \] \(Cases[^ ,]*\|SlidingStudy[^ ,]*\).*/\1/p' | sort -u
+}
+mutate() { # $1 = name, $2 = file, $3 = sed expression
+  src="$SCRATCH/$1-src"; rm -rf "$src"; mkdir -p "$src"
+  (cd "$ROOT" && tar cf - --exclude=./build --exclude=./out --exclude=./.git .) | (cd "$src" && tar xf -)
+  before=$(md5sum < "$src/$2"); sed -i "$3" "$src/$2"; after=$(md5sum < "$src/$2")
+  [ "$before" = "$after" ] && { echo "$1: sed did not change $2"; return 1; }
+  (cd "$src" && diff -u "$ROOT/$2" "$2" | grep '^[-+][^-+]' | head -4)
+  run_gate "$src" "$SCRATCH/$1-build" > "$SCRATCH/$1.failed"
+  new=$(comm -13 "$SCRATCH/baseline.failed" "$SCRATCH/$1.failed" | wc -l)
+  echo "$1: $(wc -l < "$SCRATCH/$1.failed") failing tests, $new newly failing -> $( [ "$new" -gt 0 ] && echo CAUGHT || echo MISSED)"
+  comm -13 "$SCRATCH/baseline.failed" "$SCRATCH/$1.failed" | head -8 | sed 's/^/    /'
+  [ "$new" -gt 0 ]
+}
+run_gate "$ROOT" "$SCRATCH/baseline-build" > "$SCRATCH/baseline.failed"
+echo "baseline: $(wc -l < "$SCRATCH/baseline.failed") failing tests"
+rc=0
+mutate damping_sign engine/include/dosator/contact/hertz.hpp \
+  's/const double repulsive = spring - gamma_n \* normal_velocity;/const double repulsive = spring + gamma_n * normal_velocity;/' || rc=1
+# (the Luding damping sign: second mutant of the same class)
+mutate damping_sign_luding engine/include/dosator/contact/luding.hpp \
+  's/const double fn = f - gamma_n \* normal_velocity + p.f0;/const double fn = f + gamma_n * normal_velocity + p.f0;/' || rc=1
+mutate no_tangential_torque engine/src/simulation.cpp \
+  's/p.torque\[i\] -= p.radius\[i\] \* cross(wc.normal, c.tangential);/(void)0;/' || rc=1
+mutate wall_r_eff_half engine/src/simulation.cpp \
+  's/k.effective_radius = p.radius\[i\]; \/\/ R_wall/k.effective_radius = 0.5 * p.radius[i]; \/\/ R_wall/' || rc=1
+exit $rc
