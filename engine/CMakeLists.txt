@@ -1,3 +1,10 @@
+# The git revision goes into every trace and bed file (program_version), so results name the code that
+# made them. Re-run cmake to refresh it; "unknown" outside a git checkout.
+execute_process(COMMAND git describe --always --dirty --abbrev=10 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE DOSATOR_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT DOSATOR_GIT_REVISION)
+  set(DOSATOR_GIT_REVISION unknown)
+endif()
 configure_file(include/dosator/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/dosator/version.hpp @ONLY)
 
 add_library(dosator_engine STATIC
