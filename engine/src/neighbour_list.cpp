@@ -141,24 +141,17 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
   // Slab of each (new) particle and slab ranges.
   const int slabs = g.slab_count;
   const std::size_t cells_per_column = static_cast<std::size_t>(ny) * nz;
-  std::vector<std::uint16_t> slab_of(n);
   NeighbourList next;
   next.slab_start.assign(slabs + 1, 0);
   for (int s = 0; s <= slabs; ++s) {
     const std::size_t column = slabs == 1 ? (s == 0 ? 0 : nx) : static_cast<std::size_t>(s);
     next.slab_start[s] = cell_start[column * cells_per_column];
   }
-  for (int s = 0; s < slabs; ++s)
-    for (std::uint32_t i = next.slab_start[s]; i < next.slab_start[s + 1]; ++i)
-      slab_of[i] = static_cast<std::uint16_t>(s);
-  const bool ring = box.periodic[0] && slabs > 1;
-  auto owns = [&](std::uint32_t i, std::uint32_t j) {
-    const int si = slab_of[i], sj = slab_of[j];
-    if (si == sj) return i < j;
-    const int after_i = (ring && si == slabs - 1) ? 0 : si + 1;
-    return sj == after_i;
-  };
-
+  // Ownership of a pair (whose row lists it): within one slab the lower index; across slabs the particle of
+  // slab s owns its pairs with slab s+1 (cyclically on a periodic ring). With slabs = cell columns and
+  // particles sorted by cell (x slowest), that means: skip column x-1, take all of column x+1, and in
+  // column x (or everywhere when there is one slab) keep j > i, i.e. cells after i's own cell entirely,
+  // its own cell from i+1 on. The same pairs in the same order as testing every candidate, at half the cost.
   const Vec3 half = box.half_length(), full = box.full_length();
   // The 27-cell stencil; periodic neighbours wrap, open axes clip. n >= 3 on periodic axes, so the
   // stencil never visits a cell twice.
@@ -167,7 +160,9 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
     const int cx = cell_coordinate(xi.x, g.origin.x, g.cell_size.x, nx, box.periodic[0]);
     const int cy = cell_coordinate(xi.y, g.origin.y, g.cell_size.y, ny, box.periodic[1]);
     const int cz = cell_coordinate(xi.z, g.origin.z, g.cell_size.z, nz, box.periodic[2]);
-    for (int dx = -1; dx <= 1; ++dx) {
+    const std::size_t own_cell = (static_cast<std::size_t>(cx) * ny + cy) * nz + cz;
+    for (int dx = slabs > 1 ? 0 : -1; dx <= 1; ++dx) {
+      const bool by_index = dx == 0 || slabs == 1;
       int x = cx + dx;
       if (x < 0 || x >= nx) {
         if (!box.periodic[0]) continue;
@@ -186,8 +181,12 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
             z = (z + nz) % nz;
           }
           const std::size_t cell = (static_cast<std::size_t>(x) * ny + y) * nz + z;
-          for (std::uint32_t j = cell_start[cell]; j < cell_start[cell + 1]; ++j) {
-            if (j == i || !owns(i, j)) continue;
+          std::uint32_t first = cell_start[cell];
+          if (by_index) {
+            if (cell < own_cell) continue;
+            if (cell == own_cell) first = i + 1;
+          }
+          for (std::uint32_t j = first; j < cell_start[cell + 1]; ++j) {
             const Vec3 d = minimum_image(xi - p.position[j], half, full);
             const double reach = p.radius[i] + p.radius[j] + skin;
             if (dot(d, d) < reach * reach) emit(j);
