@@ -1,14 +1,20 @@
 #!/usr/bin/env bash
-# cppcheck and clang-tidy on the engine sources (the compile database comes from the Release build).
+# cppcheck and clang-tidy on the project's sources (the compile database comes from the Release build).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build}
-sources=$(ls "$root"/engine/src/*.cpp "$root"/engine/app/*.cpp)
+sources=$(ls "$root"/engine/src/*.cpp "$root"/engine/app/*.cpp "$root"/analytic/src/*.cpp "$root"/verification/src/*.cpp \
+             "$root"/validation/src/*.cpp 2>/dev/null || true)
+includes="-I $root/engine/include -I $build/engine/generated -I $root/analytic/include -I $root/verification/include"
+# shellcheck disable=SC2086
 cppcheck --quiet --error-exitcode=1 --std=c++20 --language=c++ --enable=warning,performance,portability \
-  --inline-suppr --suppress=missingIncludeSystem -I "$root/engine/include" -I "$build/engine/generated" $sources
+  --inline-suppr --suppress=missingIncludeSystem $includes $sources
 if command -v clang-tidy >/dev/null; then
   # shellcheck disable=SC2086
-  clang-tidy --quiet -p "$build" --warnings-as-errors='*' $sources 2>&1 | grep -v "warnings generated" || true
-  clang-tidy --quiet -p "$build" --warnings-as-errors='*' $sources >/dev/null 2>&1
+  if ! clang-tidy --quiet -p "$build" --warnings-as-errors='*' $sources > "$build/clang-tidy.log" 2>&1; then
+    grep -E "warning:|error:" "$build/clang-tidy.log" | sort -u
+    echo "lint: clang-tidy found problems (full log: $build/clang-tidy.log)"
+    exit 1
+  fi
 fi
 echo "lint: clean"

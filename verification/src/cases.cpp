@@ -158,7 +158,7 @@ double ref_event_time(const a::Trace& t, a::EventKind k) {
 
 // ---------------- quantity builders ----------------
 using RefFn = std::function<double(const ContactCase&, const a::Trace&)>;
-Quantity q(std::string name, std::function<double(const Run&)> eng, RefFn ref, OrderBand band, std::string src,
+Quantity q(std::string name, std::function<double(const Run&)> eng, RefFn ref, const OrderBand& band, std::string src,
            RefFn scale = {}) {
   Quantity x;
   x.name = std::move(name);
@@ -169,7 +169,7 @@ Quantity q(std::string name, std::function<double(const Run&)> eng, RefFn ref, O
   x.reference_source = std::move(src);
   return x;
 }
-Quantity tr(std::string name, double ContactTraceRow::*ce, double a::Sample::*cr, OrderBand band) {
+Quantity tr(const std::string& name, double ContactTraceRow::*ce, double a::Sample::*cr, const OrderBand& band) {
   Quantity x;
   x.name = "trace " + name + " (max err / max |ref|)";
   x.engine = [ce, cr](const Run& r) { return trace_error(r, ce, cr); };
@@ -191,7 +191,7 @@ a::HertzImpact hertz_cf(const ContactCase& c) {
   return a::hertz_elastic_impact(a::effective_youngs(c.hertz), r_eff(c), inertial_mass(c), std::fabs(c.vz));
 }
 
-void hertz_impact_quantities(Case& k, OrderBand band, bool closed_form, double cap = inf) {
+void hertz_impact_quantities(Case& k, const OrderBand& band, bool closed_form, double cap = inf) {
   if (closed_form) {
     k.quantities.push_back(q("delta_max", delta_max, [](const ContactCase& c, const a::Trace&) { return hertz_cf(c).delta_max; },
                              band, "closed form (Hertz impact)"));
@@ -526,7 +526,7 @@ ContactCase co_wall(HertzParameters h, double rho, double R, double vz, double v
   c.gap = 1e-9 * R;
   return c;
 }
-ContactCase co_pair(HertzParameters h, double rho, double R, double R2, double vz, double vx, double w) {
+ContactCase co_pair(const HertzParameters& h, double rho, double R, double R2, double vz, double vx, double w) {
   ContactCase c = co_wall(h, rho, R, vz, vx, w);
   c.hertz.youngs_modulus *= 0.5;
   c.partner = PartnerKind::particle;
