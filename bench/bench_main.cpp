@@ -5,10 +5,9 @@
 //                                (two half kicks, drift, needs_rebuild, force zeroing, pair loop); the
 //                                bed barely moves, so no list rebuild happens in the timed steps
 //                                (counter `rebuilds` says so).
-//   BM_PairLoop<model>/N         the pair loop alone, serial: HertzLaw/LudingLaw::evaluate over the
-//                                engine's NeighbourList in the order Simulation::pair_forces uses (even
-//                                slabs, then odd). Checked bitwise against Simulation's t = 0 forces at
-//                                set-up, so it cannot drift from the engine silently.
+//   BM_PairLoop<model>/N         the force evaluation alone, serial: Simulation::reevaluate_forces (the
+//                                engine's compute_forces: force zeroing + the pair loop, no walls here),
+//                                exactly the code a step runs, without the springs advancing.
 //   BM_Rebuild/N/threads/carry   rebuild_neighbour_list at the engine's default skin (r_min / 4);
 //                                carry = 1 passes the previous list (history carried over, the path
 //                                Simulation takes), 0 a fresh one.
@@ -123,60 +122,8 @@ void BM_Step(benchmark::State& state) {
   state.counters["rebuilds"] = static_cast<double>(sim.neighbour_list().builds - builds0);
 }
 
-// The pair loop of Simulation::pair_forces, serial, on a copy of the engine's list.
-template <class Law>
-std::size_t pair_loop(Particles& p, NeighbourList& list, const Box& box,
-                      const typename Law::Parameters& params, double dt) {
-  const Vec3 half = box.half_length(), full = box.full_length();
-  const std::size_t slabs = list.slab_count();
-  std::size_t touching = 0;
-  for (std::size_t phase = 0; phase < 2; ++phase)
-    for (std::size_t s = phase; s < slabs; s += 2)
-      for (std::uint32_t i = list.slab_start[s]; i < list.slab_start[s + 1]; ++i) {
-        const Vec3 xi = p.position[i], vi = p.velocity[i], wi = p.angular_velocity[i];
-        const double ri = p.radius[i], mi = p.mass[i];
-        Vec3 fi{}, ti{};
-        for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
-          const std::uint32_t j = list.partner[e];
-          const Vec3 d = minimum_image(xi - p.position[j], half, full);
-          const double rj = p.radius[j];
-          const double sum_r = ri + rj;
-          const double dist2 = dot(d, d);
-          ContactHistory& h = list.history[e];
-          if (dist2 >= sum_r * sum_r) {
-            h = ContactHistory{};
-            continue;
-          }
-          ++touching;
-          const double dist = std::sqrt(dist2);
-          PairKinematics k;
-          k.normal = (1.0 / dist) * d;
-          k.overlap = sum_r - dist;
-          k.effective_radius = ri * rj / sum_r;
-          const double mj = p.mass[j];
-          k.effective_mass = mi * mj / (mi + mj);
-          k.relative_velocity =
-              contact_relative_velocity(vi, wi, ri, p.velocity[j], p.angular_velocity[j], rj, k.normal);
-          const ContactForce c = Law::evaluate(k, params, h, dt);
-          const Vec3 lever = cross(k.normal, c.tangential);
-          fi += c.force;
-          ti -= ri * lever;
-          p.force[j] -= c.force;
-          p.torque[j] -= rj * lever;
-        }
-        p.force[i] += fi;
-        p.torque[i] += ti;
-      }
-  return touching;
-}
-
-void zero_forces(Particles& p) {
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.force[i] = (-0.0 * p.mass[i]) * p.velocity[i]; // as compute_forces with drag_rate = 0
-    p.torque[i] = {};
-  }
-}
-
+// The force evaluation alone (the engine's own compute_forces: zeroing + the pair loop; no walls here),
+// serial, through Simulation::reevaluate_forces, which does not advance the springs.
 template <ContactModelKind Model>
 void BM_PairLoop(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
@@ -184,31 +131,14 @@ void BM_PairLoop(benchmark::State& state) {
   set_threads(1);
   Simulation sim(b.box, bench_settings(Model, 1), {Material{}});
   sim.particles() = b.particles;
-  sim.prepare(); // list built with fresh history, forces at t = 0
-  Particles p = sim.particles();
-  NeighbourList list = sim.neighbour_list();
-  for (auto& h : list.history) h = ContactHistory{};
-  const Material mat{};
-  using Law = std::conditional_t<Model == ContactModelKind::hertz, HertzLaw, LudingLaw>;
-  typename Law::Parameters params;
-  if constexpr (Model == ContactModelKind::hertz) params = mix_hertz(mat.hertz, mat.hertz, false, mat.density);
-  else params = mix_luding(mat.luding, mat.luding, false);
-  const double dt = sim.settings().dt;
-  zero_forces(p);
-  const std::size_t touching = pair_loop<Law>(p, list, b.box, params, dt);
-  for (std::size_t i = 0; i < n; ++i)
-    if (!(p.force[i] == sim.particles().force[i]) || !(p.torque[i] == sim.particles().torque[i]) ||
-        touching != sim.contact_count()) {
-      state.SkipWithError("pair-loop replica disagrees with Simulation::pair_forces");
-      return;
-    }
+  sim.prepare(); // list built, forces at t = 0
+  const std::size_t touching = sim.contact_count();
   for (auto _ : state) {
-    zero_forces(p);
-    benchmark::DoNotOptimize(pair_loop<Law>(p, list, b.box, params, dt));
+    sim.reevaluate_forces();
     benchmark::ClobberMemory();
   }
   const double dn = static_cast<double>(n);
-  const double entries = static_cast<double>(list.pair_count());
+  const double entries = static_cast<double>(sim.neighbour_list().pair_count());
   state.counters["particle_steps/s"] = benchmark::Counter(dn, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["entries/s"] = benchmark::Counter(entries, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["contacts/s"] =
