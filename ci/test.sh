@@ -8,6 +8,9 @@ cd "$root"
 start=$(date +%s)
 "$root/ci/install-deps.sh"
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-2}
+# ctest runs two test processes at once on 2 cores; spinning OpenMP waits would then starve each other
+# (10-40x slower). Passive waits cost nothing measurable here and keep the gate fast.
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 
 echo "== Release build"
 "$root/ci/build.sh" "$root/build"

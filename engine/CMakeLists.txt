@@ -25,6 +25,7 @@ add_library(dosator_engine STATIC
   src/vtk_output.cpp
   src/motion.cpp
   src/dosator_tube.cpp
+  src/validation.cpp
 )
 target_include_directories(dosator_engine PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(dosator_engine SYSTEM PUBLIC ${CLI11_INCLUDE_DIR})

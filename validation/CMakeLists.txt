@@ -1,1 +1,20 @@
-# validation: see its README.md
+# Validation (issue 5, validation/README.md): the runs of the thesis' Table 4 as a regression gate.
+# `dosator validate` finds the manifests under this folder (validation/runs/<suite>/suite.toml).
+target_compile_definitions(dosator PRIVATE DOSATOR_VALIDATION_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# Unit tests of the machinery (manifest, comparison, report arithmetic): label unit.
+include(GoogleTest)
+add_executable(validation_unit_tests tests/test_validation_suite.cpp)
+target_link_libraries(validation_unit_tests PRIVATE dosator_engine dosator_warnings GTest::gtest_main)
+target_compile_definitions(validation_unit_tests PRIVATE DOSATOR_VALIDATION_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+gtest_discover_tests(validation_unit_tests TEST_PREFIX "validation_unit." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The regression gate (label validation): the 12 Luding runs of the ci suite against the committed
+# references, two jobs. Registered only once references exist (the lead generates them on a quiet machine
+# with `dosator validate --suite ci --update-reference --jobs 2`); until then the label is empty.
+file(GLOB DOSATOR_CI_REFERENCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/ci/*.h5)
+if(DOSATOR_CI_REFERENCES)
+  add_test(NAME validation.ci
+           COMMAND dosator validate --suite ci --jobs 2 --threads 1 --work ${CMAKE_CURRENT_BINARY_DIR}/ci)
+  set_tests_properties(validation.ci PROPERTIES LABELS validation TIMEOUT 1800 PROCESSORS 2)
+endif()

@@ -5,6 +5,7 @@
 #include "dosator/dose.hpp"
 #include "dosator/error.hpp"
 #include "dosator/hdf5_io.hpp"
+#include "dosator/validation.hpp"
 #include "dosator/version.hpp"
 #ifdef DOSATOR_HAVE_VERIFY
 #include "dosator/verification/verification.hpp"
@@ -22,6 +23,9 @@
 
 #ifndef DOSATOR_SCRIPT_DIR
 #define DOSATOR_SCRIPT_DIR ""
+#endif
+#ifndef DOSATOR_VALIDATION_DIR
+#define DOSATOR_VALIDATION_DIR "validation"
 #endif
 
 namespace {
@@ -174,6 +178,31 @@ int main(int argc, char** argv) try {
   plot->add_option("TRACE", traces, "trace files (HDF5)")->required();
   plot->add_option("--out", out, "PNG to write")->required();
 
+  dosator::validation::ValidateOptions vo;
+  vo.validation_dir = DOSATOR_VALIDATION_DIR;
+  std::string v_runs, v_manifest, v_dir, v_work, v_report;
+  double v_rel = -1, v_abs = -1;
+  CLI::App* validate = app.add_subcommand(
+      "validate", "Run a validation suite of Table 4 (validation/README.md): compare with references or write the report");
+  validate->add_option("--suite", vo.suite, "suite name: validation/runs/<suite>/suite.toml (ci, ci-hertz, full)");
+  validate->add_option("--manifest", v_manifest, "a suite manifest file instead of --suite");
+  validate->add_option("--runs", v_runs, "Table 4 runs, e.g. 1,8 or 1-4 (default: all)");
+  validate->add_option("--model", vo.model, "luding, hertz or all (default all)");
+  validate->add_option("--jobs", vo.jobs, "runs at once, each a separate dosator process (default 1)");
+  validate->add_option("--threads", vo.threads, "OpenMP threads per job (default: cores / jobs)");
+  validate->add_option("--work", v_work, "folder for beds, traces and logs (default out/validation/<suite>)");
+  validate->add_option("--report", v_report, "report folder (default validation/report)");
+  validate->add_option("--validation-dir", v_dir, "the repository's validation/ folder (default: the source tree's)");
+  validate->add_option("--set", vo.sets, "override a key of every dose run, e.g. --set luding.k1=110 (repeatable)");
+  validate->add_option("--rel-tol", v_rel, "relative tolerance per sample (default: the manifest's, 0 = bitwise)");
+  validate->add_option("--abs-tol", v_abs, "absolute tolerance per sample (default: the manifest's)");
+  validate->add_flag("--update-reference", vo.update_reference, "rewrite the references deliberately and print what changed");
+  validate->add_flag("--write-report", vo.write_report, "write the Table 4 report also for a suite with references");
+  validate->add_flag("--reuse", vo.reuse, "reuse beds and finished traces in the work folder (resume interrupted runs)");
+  validate->add_flag("--fresh", vo.fresh, "recreate every bed and trace (overrides the manifest's reuse)");
+  validate->add_flag("--dry-run", vo.dry_run, "print the commands and the cost estimate, run nothing");
+  validate->add_flag("--verbose", vo.verbose, "list every dataset in comparisons");
+
 #ifdef DOSATOR_HAVE_VERIFY
   std::string report_dir;
   CLI::App* verify = app.add_subcommand("verify", "Run the verification gate (engine vs analytic references) and write its report");
@@ -192,6 +221,16 @@ int main(int argc, char** argv) try {
     if (*dose) return run_dose(input, sets, bed, out, resume, threads, force_dt, quiet);
     if (*exportcmd) return run_export(input, out);
     if (*plot) return run_plot(traces, out);
+    if (*validate) {
+      if (vo.suite.empty() && v_manifest.empty()) throw dosator::InputError("validate: give --suite NAME or --manifest FILE");
+      if (!v_runs.empty()) vo.runs = dosator::validation::parse_run_list(v_runs);
+      if (!v_manifest.empty()) vo.manifest = v_manifest;
+      if (!v_dir.empty()) vo.validation_dir = v_dir;
+      if (!v_work.empty()) vo.work = v_work;
+      if (!v_report.empty()) vo.report = v_report;
+      if (v_rel >= 0 || v_abs >= 0) vo.tolerance = dosator::validation::Tolerance{std::max(0.0, v_rel), std::max(0.0, v_abs)};
+      return dosator::validation::run_validation(vo);
+    }
 #ifdef DOSATOR_HAVE_VERIFY
     if (*verify) return dosator::verification::write_verification_report(report_dir);
 #endif

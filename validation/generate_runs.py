@@ -1,0 +1,228 @@
+#!/usr/bin/python3
+"""Generate the validation run configurations of the thesis' Table 4 (validation/README.md).
+
+Usage: validation/generate_runs.py [--check]
+
+Writes, from validation/table4-validation.csv and the constants below (stdlib only):
+  runs/full/      24 dosing runs (12 Luding + 12 Hertz) at thesis scale, 6 beds (model x h), suite.toml
+  runs/ci/        the ci variant of the 12 Luding runs, 3 beds (one per h), suite.toml  (ctest label validation)
+  runs/ci-hertz/  the ci variant of the 12 Hertz runs, 3 beds, suite.toml                 (on demand)
+The generated TOML is committed; rerun this script after changing it and commit the result.
+--check: exit 1 (listing the files) if any generated file differs from what is on disk (no writes).
+"""
+import csv
+import math
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+# Thesis Table 3 (Luding) and Table 2 (Hertz), with the settling velocities of the calibration (3.2.3).
+LUDING = [("k1", 100.0), ("k2max", 800.0), ("kc", 33.0), ("phi_f", 0.05), ("f0", -1e-5),
+          ("restitution", 0.8), ("mu_s", 0.8), ("mu_d", 0.3), ("f_k", 0.8), ("f_gamma", 0.2)]
+HERTZ = [("youngs_modulus", 25e6), ("poisson_ratio", 0.3), ("restitution", 0.45), ("friction", 0.5),
+         ("bond_number", 400.0)]
+MODELS = {
+    "luding": {"table": LUDING, "v_set": 0.8, "thesis_bulk_density": 819.1, "title": "Luding model (Table 3)"},
+    "hertz": {"table": HERTZ, "v_set": 0.6, "thesis_bulk_density": 807.6, "title": "Hertz model (Table 2)"},
+}
+PSD_DIAMETERS_UM = [100, 130, 160, 190, 220]      # thesis Fig. 11, 5 classes, mean 160 um
+PSD_FRACTIONS = [0.1, 0.2, 0.4, 0.2, 0.1]         # our reading of Fig. 11 (NOTES item 6)
+DENSITY = 1539.0                                  # kg/m^3, Lactohale 100
+GAP = 0.6e-3                                     # z_e (NOTES item 6: Section 4 reference value)
+WALL = 0.3e-3                                     # tube wall thickness (docs/bed-and-dose.md)
+SEED = 8
+PARTICLES_PER_MM3 = 230.0                         # thesis PSD at solid fraction ~0.55 (NOTES)
+
+# Scales. length_scale multiplies the bed height h and the chamber length cl (d, z_e, n unchanged);
+# psd_scale multiplies every particle diameter. See validation/README.md for the reasoning.
+SCALES = {
+    "full": {
+        "psd_scale": 1, "box_mm": 6, "length_scale": 1.0, "dt": 1e-7, "output_every": 1000,
+        "checkpoint_minutes": 10, "reuse": True,
+        "why": "thesis scale: thesis PSD, 6 x 6 mm periodic box (the largest tube, d = 3.4 mm, outer 4.0 mm, "
+               "leaves 1 mm = 6 mean particle diameters on each side), dt = 1e-7 s",
+    },
+    "ci": {
+        "psd_scale": 3, "box_mm": 5, "length_scale": 0.5, "dt": 1e-6, "output_every": 250,
+        "checkpoint_minutes": 60, "reuse": False,
+        "why": "regression scale: PSD x 3 (300-660 um), 5 x 5 mm box (outer tube 4.0 mm fits), h and cl halved "
+               "(d, z_e, machine speed unchanged), dt = 1e-6 s (Luding collision time on k2max / 11)",
+    },
+}
+HEIGHTS_MM = [5.0, 10.0, 12.5]
+
+
+def fmt(v):
+    """A float as TOML, short and exact (repr round-trips)."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        r = repr(float(v))
+        return r
+    return '"%s"' % v
+
+
+def dec(x, exp):
+    """x * 10^exp written as the decimal literal "<x>e<exp>" (TOML parses it to the nearest double, which
+    x * 1e-3 computed in binary is not always: 100 * 1e-6 != 100e-6)."""
+    return "%se%d" % (repr(float(x)).rstrip("0").rstrip(".") if x != int(x) else "%d" % x, exp)
+
+
+def hname(h_mm):
+    return ("%g" % h_mm).replace(".", "p")
+
+
+def duration(n_cph, h, z_e=GAP):
+    """Dip-and-withdraw duration [s] of Eq. 26-30 with z0 = h + 1 mm (engine/include/dosator/motion.hpp)."""
+    v_hat = 1.43e-4 * n_cph * math.pi / 2
+    omega = 4 * math.pi * n_cph / 3600
+    ratio = (h + 1e-3 - z_e) * omega / v_hat
+    theta = math.acos(ratio - 1) + math.pi
+    return 2 * (2 * math.pi - theta) / omega
+
+
+def read_table4():
+    rows = []
+    with open(os.path.join(HERE, "table4-validation.csv"), newline="") as f:
+        for rec in csv.DictReader(line for line in f if not line.startswith("#")):
+            rows.append({k: (int(v) if k == "run" else float(v)) for k, v in rec.items()})
+    return rows
+
+
+def material_block(model, scale):
+    """The model's table. At a coarser PSD the Luding pull-off force f0 (an absolute force, Table 3) is
+    multiplied by psd_scale^3 like the particle weight, so that |f0| / (m g) stays the thesis' (~300 for the
+    mean particle): with -1e-5 N at PSD x 3 the plug barely holds, and a last-bit change of the input moves the
+    ci dosed mass by 5-10 %; with the scaled f0 by 0.1 % (validation/README.md). Hertz cohesion is the Bond
+    number (relative to the weight already), so nothing changes there."""
+    k = SCALES[scale]["psd_scale"] ** 3
+    lines = ["[%s]" % model]
+    for key, v in MODELS[model]["table"]:
+        if model == "luding" and key == "f0" and k != 1:
+            lines.append("f0 = %s   # N: Table 3's -1e-5 N x %d (psd_scale^3: same pull-off / weight)" % (fmt(v * k), k))
+        else:
+            lines.append("%s = %s" % (key, fmt(v)))
+    return "\n".join(lines) + "\n"
+
+
+def bed_file(scale, model, h_mm):
+    s = SCALES[scale]
+    m = MODELS[model]
+    h = dec(h_mm * s["length_scale"], -3)
+    diam = [dec(d * s["psd_scale"], -6) for d in PSD_DIAMETERS_UM]
+    return (
+        "# GENERATED by validation/generate_runs.py: edit the script, not this file.\n"
+        "# %s bed, scale %s: %s.\n"
+        "# Table 4 bed height %g mm%s; v_set = %g m/s (thesis 3.2.3: %.1f kg/m^3 bulk density).\n"
+        'model = "%s"\nseed = %d\ndt = %s\n\n'
+        "[box]\nsize_x = %s\nsize_y = %s\n\n"
+        "[particles]\ndensity = %s\ndiameters = [%s]\nnumber_fractions = [%s]\n\n"
+        "[bed]\nheight = %s\nsettling_velocity = %s\ninsertion_solid_fraction = 0.33\n\n%s"
+        % (m["title"], scale, s["why"], h_mm,
+           "" if s["length_scale"] == 1 else " (x %g here)" % s["length_scale"],
+           m["v_set"], m["thesis_bulk_density"], model, SEED, fmt(s["dt"]), dec(s["box_mm"], -3), dec(s["box_mm"], -3),
+           fmt(DENSITY), ", ".join(diam), ", ".join(fmt(x) for x in PSD_FRACTIONS),
+           h, fmt(m["v_set"]), material_block(model, scale)))
+
+
+def run_file(scale, model, row):
+    s = SCALES[scale]
+    cl = dec(row["cl_mm"] * s["length_scale"], -3)
+    return (
+        "# GENERATED by validation/generate_runs.py: edit the script, not this file.\n"
+        "# Table 4 run %d, %s, scale %s: n = %g cph, d = %g mm, cl = %g mm, h = %g mm, z_e = 0.6 mm%s.\n"
+        "# Experiment %.1f mg; thesis Hertz %.1f mg, Luding %.1f mg.\n"
+        'model = "%s"\ndt = %s\n\n'
+        "[process]\nmachine_speed = %s\ngap = %s\n\n"
+        "[tube]\ninner_diameter = %s\nchamber_length = %s\nwall_thickness = %s\n\n"
+        "[output]\nevery = %d\ncheckpoint_minutes = %s\n\n%s"
+        % (row["run"], MODELS[model]["title"], scale, row["n_cph"], row["d_mm"], row["cl_mm"], row["h_mm"],
+           "" if s["length_scale"] == 1 else " (cl and h x %g here)" % s["length_scale"],
+           row["experiment_mg"], row["hertz_mg"], row["luding_mg"], model, fmt(s["dt"]), fmt(row["n_cph"]),
+           dec(GAP * 1e3, -3), dec(row["d_mm"], -3), cl, dec(WALL * 1e3, -3), s["output_every"], fmt(s["checkpoint_minutes"]),
+           material_block(model, scale)))
+
+
+def estimate(scale, row):
+    """(particles, steps) of one run: box area x h x particle density, duration / dt."""
+    s = SCALES[scale]
+    h = row["h_mm"] * 1e-3 * s["length_scale"]
+    particles = s["box_mm"] ** 2 * (h * 1e3) * PARTICLES_PER_MM3 / s["psd_scale"] ** 3
+    steps = duration(row["n_cph"], h) / s["dt"]
+    return particles, steps
+
+
+def suite(name, scale, models, rows):
+    s = SCALES[scale]
+    out = {}
+    lines = ["# GENERATED by validation/generate_runs.py: edit the script, not this file.",
+             "# Manifest of the %s suite (read by `dosator validate --suite %s`, validation/README.md)." % (name, name),
+             'suite = "%s"' % name,
+             'description = "%s"' % s["why"],
+             'table4 = "../../table4-validation.csv"',
+             ('reference = "../../reference/%s"' % name) if scale != "full" else
+             "# no reference: the full suite writes the Table 4 report (validation/report/README.md)",
+             "reuse = %s   # reuse finished beds and traces in the work folder (--fresh overrides)" % fmt(s["reuse"]),
+             "",
+             "# Comparison with the reference: a sample passes if |new - ref| <= abs + rel * max(|new|, |ref|).",
+             "# 0 / 0 = bitwise: the engine is deterministic for any thread count (README.md), and DEM is chaotic,",
+             "# so a last-bit difference anywhere grows to a different packing; no tolerance separates that",
+             "# from a real change (validation/README.md, 'Tolerances').",
+             "[tolerance]", "rel = 0.0", "abs = 0.0", ""]
+    beds_needed = []
+    for model in models:
+        for h in HEIGHTS_MM:
+            if any(r["h_mm"] == h for r in rows):
+                beds_needed.append((model, h))
+    for model, h in beds_needed:
+        bname = "bed_%s_h%s" % (model, hname(h))
+        out[bname + ".toml"] = bed_file(scale, model, h)
+        lines += ["[[bed]]", 'name = "%s"' % bname, 'config = "%s.toml"' % bname, ""]
+    total = 0.0
+    for model in models:
+        for row in rows:
+            rname = "run%02d_%s" % (row["run"], model)
+            out[rname + ".toml"] = run_file(scale, model, row)
+            particles, steps = estimate(scale, row)
+            total += particles * steps
+            lines += ["[[run]]", 'name = "%s"' % rname, "table4_run = %d" % row["run"], 'model = "%s"' % model,
+                      'bed = "bed_%s_h%s"' % (model, hname(row["h_mm"])), 'config = "%s.toml"' % rname,
+                      "estimated_particles = %d" % round(particles), "estimated_steps = %d" % round(steps), ""]
+    lines.insert(7, "# estimated cost: %.3g particle-steps in all" % total)
+    out["suite.toml"] = "\n".join(lines)
+    return out
+
+
+def main():
+    check = "--check" in sys.argv[1:]
+    rows = read_table4()
+    suites = {"full": suite("full", "full", ["luding", "hertz"], rows),
+              "ci": suite("ci", "ci", ["luding"], rows),
+              "ci-hertz": suite("ci-hertz", "ci", ["hertz"], rows)}
+    stale = []
+    for name, files in suites.items():
+        d = os.path.join(HERE, "runs", name)
+        os.makedirs(d, exist_ok=True)
+        for fname, text in sorted(files.items()):
+            path = os.path.join(d, fname)
+            old = open(path).read() if os.path.exists(path) else None
+            if old == text:
+                continue
+            stale.append(os.path.relpath(path, HERE))
+            if not check:
+                with open(path + ".tmp", "w") as f:
+                    f.write(text)
+                os.replace(path + ".tmp", path)
+    if check:
+        if stale:
+            print("generate_runs.py --check: out of date: " + ", ".join(stale))
+            return 1
+        print("generate_runs.py --check: all generated files are up to date")
+        return 0
+    print("generate_runs.py: %d file(s) written%s" % (len(stale), (": " + ", ".join(stale)) if stale else ""))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
