@@ -18,8 +18,10 @@ echo "== Tests: unit, verification, validation"
 ctest --test-dir "$root/build" -L 'unit|verification|validation' --output-on-failure -j"$(nproc)"
 
 echo "== Unit tests under ASan + UBSan"
-"$root/ci/build.sh" "$root/build-sanitize" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDOSATOR_SANITIZE=ON \
-  -DDOSATOR_BUILD_BENCH=OFF
+# Only the executables that carry the unit label are built here.
+cmake -S "$root" -B "$root/build-sanitize" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDOSATOR_SANITIZE=ON \
+  -DDOSATOR_BUILD_BENCH=OFF >"$root/build-sanitize.configure.log" 2>&1 || { cat "$root/build-sanitize.configure.log"; exit 1; }
+cmake --build "$root/build-sanitize" -j"$(nproc)" --target engine_tests analytic_tests validation_unit_tests
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir "$root/build-sanitize" -L unit --output-on-failure -j"$(nproc)"
 
