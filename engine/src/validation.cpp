@@ -44,7 +44,8 @@ std::string strprintf(const char* format, ...) {
   char buffer[512];
   va_list args;
   va_start(args, format);
-  std::vsnprintf(buffer, sizeof buffer, format, args);
+  // va_start above initialises args; the analyzer does not see it through the attribute (false positive).
+  std::vsnprintf(buffer, sizeof buffer, format, args); // NOLINT(clang-analyzer-valist.Uninitialized)
   va_end(args);
   return buffer;
 }
