@@ -58,13 +58,7 @@ BedConfig load_bed_config(const std::filesystem::path& file, const std::vector<s
   ConfigReader r(file, overrides);
   BedConfig c;
   c.source = file.string();
-  {
-    std::ifstream in(file);
-    std::stringstream s;
-    s << in.rdbuf();
-    c.toml_text = s.str();
-    for (const std::string& o : overrides) c.toml_text += "\n# --set " + o;
-  }
+  c.toml_text = configuration_text(file, overrides);
   read_model_and_materials(r, c.model, c.material, c.floor_material, "floor");
   c.box_x = r.number("box.size_x", c.box_x);
   c.box_y = r.number("box.size_y", c.box_y);

@@ -173,6 +173,15 @@ void ConfigReader::finish() const {
   if (!unknown.empty()) throw InputError(source_ + ": unknown key(s) " + unknown);
 }
 
+std::string configuration_text(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  std::string text = s.str();
+  for (const std::string& o : overrides) text += "\n# --set " + o;
+  return text;
+}
+
 void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
   const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
   std::error_code ignored;

@@ -17,13 +17,7 @@ DoseConfig load_dose_config(const std::filesystem::path& file, const std::vector
   ConfigReader r(file, overrides);
   DoseConfig c;
   c.source = file.string();
-  {
-    std::ifstream in(file);
-    std::stringstream s;
-    s << in.rdbuf();
-    c.toml_text = s.str();
-    for (const std::string& o : overrides) c.toml_text += "\n# --set " + o;
-  }
+  c.toml_text = configuration_text(file, overrides);
   c.model = r.choice("model", to_string(c.model), {"hertz", "luding"}) == "hertz" ? ContactModelKind::hertz
                                                                                  : ContactModelKind::luding;
   read_material_tables(r, c.model, c.material, "");

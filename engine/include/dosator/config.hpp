@@ -44,6 +44,10 @@ private:
   std::set<std::string> used_;
 };
 
+// The complete configuration as stored with results: the file's text, then one "# --set key=value" line
+// per override.
+std::string configuration_text(const std::filesystem::path& file, const std::vector<std::string>& overrides);
+
 // Writes a file atomically: the content goes to a temporary file in the same folder, then is renamed
 // over `path`, so a reader never sees a half-written file. Throws std::runtime_error on I/O failure.
 void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write);
