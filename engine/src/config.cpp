@@ -2,6 +2,7 @@
 
 #include "dosator/error.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
@@ -15,8 +16,8 @@ void set_dotted(toml::table& root, std::string_view key, toml::node&& value, con
   std::size_t start = 0;
   while (true) {
     const std::size_t dot_pos = key.find('.', start);
-    const std::string part(key.substr(start, dot_pos == std::string_view::npos ? std::string_view::npos
-                                                                                : dot_pos - start));
+    const std::string part(
+        key.substr(start, dot_pos == std::string_view::npos ? std::string_view::npos : dot_pos - start));
     if (part.empty()) throw InputError(source + ": --set key '" + std::string(key) + "' is malformed");
     if (dot_pos == std::string_view::npos) {
       toml::node* existing = t->get(part);
@@ -43,8 +44,10 @@ void set_dotted(toml::table& root, std::string_view key, toml::node&& value, con
 void collect_keys(const toml::table& t, const std::string& prefix, std::vector<std::string>& out) {
   for (const auto& [k, v] : t) {
     const std::string name = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-    if (const toml::table* sub = v.as_table()) collect_keys(*sub, name, out);
-    else out.push_back(name);
+    if (const toml::table* sub = v.as_table())
+      collect_keys(*sub, name, out);
+    else
+      out.push_back(name);
   }
 }
 
@@ -66,7 +69,8 @@ ConfigReader::ConfigReader(const std::filesystem::path& file, const std::vector<
     table_ = toml::parse(buffer.str(), source_);
   } catch (const toml::parse_error& e) {
     std::ostringstream msg;
-    msg << source_ << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
+    msg << source_ << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
+        << e.description();
     throw InputError(msg.str());
   }
   for (const std::string& o : overrides) {
@@ -101,7 +105,9 @@ const toml::node* ConfigReader::lookup(std::string_view key) {
   return table_.at_path(key).node();
 }
 
-bool ConfigReader::has(std::string_view key) const { return table_.at_path(key).node() != nullptr; }
+bool ConfigReader::has(std::string_view key) const {
+  return table_.at_path(key).node() != nullptr;
+}
 
 void ConfigReader::fail(std::string_view key, std::string_view why) const {
   std::string value = "(missing)";
@@ -160,7 +166,8 @@ std::string ConfigReader::choice(std::string_view key, std::string_view fallback
   for (const std::string& c : choices)
     if (v == c) return v;
   std::string allowed;
-  for (const std::string& c : choices) allowed += (allowed.empty() ? "\"" : ", \"") + c + "\"";
+  for (const std::string& c : choices)
+    allowed += (allowed.empty() ? "\"" : ", \"") + c + "\"";
   fail(key, "must be one of " + allowed);
 }
 
@@ -178,11 +185,69 @@ std::string configuration_text(const std::filesystem::path& file, const std::vec
   std::stringstream s;
   s << in.rdbuf();
   std::string text = s.str();
-  for (const std::string& o : overrides) text += "\n# --set " + o;
+  for (const std::string& o : overrides)
+    text += "\n# --set " + o;
   return text;
 }
 
-void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
+namespace {
+
+// The "# --set key=value" lines of a stored configuration, in order (configuration_text appends them).
+std::vector<std::string> override_lines(std::string_view text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string_view line = text.substr(start, end - start);
+    if (line.rfind("# --set ", 0) == 0) out.emplace_back(line.substr(8));
+    start = end + 1;
+  }
+  return out;
+}
+
+bool same_node(const toml::node& a, const toml::node& b);
+
+bool same_table(const toml::table& a, const toml::table& b) {
+  if (a.size() != b.size()) return false;
+  for (const auto& [key, value] : a) {
+    const toml::node* other = b.get(key.str());
+    if (other == nullptr || !same_node(value, *other)) return false;
+  }
+  return true;
+}
+
+bool same_node(const toml::node& a, const toml::node& b) {
+  if (a.is_number() && b.is_number()) return a.value<double>() == b.value<double>();
+  if (a.type() != b.type()) return false;
+  if (const toml::table* t = a.as_table()) return same_table(*t, *b.as_table());
+  if (const toml::array* x = a.as_array()) {
+    const toml::array& y = *b.as_array();
+    if (x->size() != y.size()) return false;
+    for (std::size_t k = 0; k < x->size(); ++k)
+      if (!same_node(*x->get(k), *y.get(k))) return false;
+    return true;
+  }
+  if (a.is_string()) return a.value<std::string>() == b.value<std::string>();
+  if (a.is_boolean()) return a.value<bool>() == b.value<bool>();
+  if (a.is_date()) return a.value<toml::date>() == b.value<toml::date>();
+  if (a.is_time()) return a.value<toml::time>() == b.value<toml::time>();
+  return a.value<toml::date_time>() == b.value<toml::date_time>();
+}
+
+} // namespace
+
+bool same_configuration(std::string_view a, std::string_view b) {
+  if (a == b) return true;
+  if (override_lines(a) != override_lines(b)) return false;
+  try {
+    return same_table(toml::parse(a), toml::parse(b));
+  } catch (const toml::parse_error&) {
+    return false; // not TOML: only identical text is the same configuration
+  }
+}
+
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::function<void(std::ostream&)>& write) {
   const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
   std::error_code ignored;
   try {

@@ -13,10 +13,10 @@
 #include <atomic>
 #include <bit>
 #include <cerrno>
-#include <cstdarg>
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdarg>
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
@@ -61,7 +61,8 @@ std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
   std::string item;
   std::istringstream in(s);
-  while (std::getline(in, item, sep)) out.push_back(trim(item));
+  while (std::getline(in, item, sep))
+    out.push_back(trim(item));
   if (!s.empty() && s.back() == sep) out.emplace_back();
   return out;
 }
@@ -82,11 +83,14 @@ double parse_number(const std::string& text, const std::string& where) {
 // Concatenation without temporaries (error messages built inside loops).
 std::string cat(std::initializer_list<std::string_view> parts) {
   std::string out;
-  for (std::string_view p : parts) out += p;
+  for (std::string_view p : parts)
+    out += p;
   return out;
 }
 
-bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
 
 } // namespace
 
@@ -99,8 +103,8 @@ std::vector<Table4Row> read_table4(const fs::path& file) {
   std::vector<std::string> header;
   std::vector<Table4Row> rows;
   int line_no = 0;
-  const std::vector<std::string> required = {"run",     "n_cph",         "d_mm",          "cl_mm",
-                                             "h_mm",    "experiment_mg", "hertz_mg",      "hertz_dev_pct",
+  const std::vector<std::string> required = {"run",       "n_cph",         "d_mm",     "cl_mm",
+                                             "h_mm",      "experiment_mg", "hertz_mg", "hertz_dev_pct",
                                              "luding_mg", "luding_dev_pct"};
   while (std::getline(in, line)) {
     ++line_no;
@@ -123,7 +127,8 @@ std::vector<Table4Row> read_table4(const fs::path& file) {
       const std::string at = cat({where, ": column ", h});
       if (h == "run") {
         const double v = parse_number(cells[k], at);
-        if (v != std::floor(v) || v < 1) throw InputError(at + ": \"" + cells[k] + "\" is not a run number >= 1");
+        if (v != std::floor(v) || v < 1)
+          throw InputError(at + ": \"" + cells[k] + "\" is not a run number >= 1");
         row.run = static_cast<int>(v);
         continue;
       }
@@ -146,12 +151,15 @@ std::vector<Table4Row> read_table4(const fs::path& file) {
   return rows;
 }
 
-double deviation_pct(double mass, double experiment) { return 100.0 * (mass - experiment) / experiment; }
+double deviation_pct(double mass, double experiment) {
+  return 100.0 * (mass - experiment) / experiment;
+}
 
 double mean_abs(const std::vector<double>& x) {
   if (x.empty()) return 0;
   double s = 0;
-  for (double v : x) s += std::fabs(v);
+  for (double v : x)
+    s += std::fabs(v);
   return s / static_cast<double>(x.size());
 }
 
@@ -217,11 +225,13 @@ private:
   std::set<std::string> used_;
 };
 
-const toml::array* array_of_tables(const toml::table& root, const std::string& key, const std::string& where) {
+const toml::array* array_of_tables(const toml::table& root, const std::string& key,
+                                   const std::string& where) {
   const toml::node* n = root.get(key);
   if (!n) return nullptr;
   const toml::array* a = n->as_array();
-  if (!a || !a->is_array_of_tables()) throw InputError(where + ": " + key + " must be an array of tables [[" + key + "]]");
+  if (!a || !a->is_array_of_tables())
+    throw InputError(where + ": " + key + " must be an array of tables [[" + key + "]]");
   return a;
 }
 
@@ -237,7 +247,8 @@ Suite load_suite(const fs::path& manifest) {
     root = toml::parse_file(s.file.string());
   } catch (const toml::parse_error& e) {
     std::ostringstream m;
-    m << s.file.string() << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
+    m << s.file.string() << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
+      << e.description();
     throw InputError(m.str());
   }
   const std::string where = s.file.string();
@@ -255,7 +266,8 @@ Suite load_suite(const fs::path& manifest) {
     s.tolerance.rel = tr.number("rel", false, 0);
     s.tolerance.abs = tr.number("abs", false, 0);
     tr.finish();
-    if (s.tolerance.rel < 0 || s.tolerance.abs < 0) throw InputError(where + ": [tolerance] rel and abs must be >= 0");
+    if (s.tolerance.rel < 0 || s.tolerance.abs < 0)
+      throw InputError(where + ": [tolerance] rel and abs must be >= 0");
   }
   std::set<std::string> names;
   r.skip("bed");
@@ -266,8 +278,10 @@ Suite load_suite(const fs::path& manifest) {
       b.name = br.string("name", true);
       b.config = (dir / br.string("config", true)).lexically_normal();
       br.finish();
-      if (!names.insert(b.name).second) throw InputError(where + ": the name \"" + b.name + "\" is used twice");
-      if (!fs::exists(b.config)) throw InputError(where + ": bed " + b.name + ": no such file " + b.config.string());
+      if (!names.insert(b.name).second)
+        throw InputError(where + ": the name \"" + b.name + "\" is used twice");
+      if (!fs::exists(b.config))
+        throw InputError(where + ": bed " + b.name + ": no such file " + b.config.string());
       s.beds.push_back(b);
     }
   }
@@ -282,14 +296,17 @@ Suite load_suite(const fs::path& manifest) {
       if (row != std::floor(row) || row < 1) throw InputError(at + ": table4_run must be a run number >= 1");
       e.table4_run = static_cast<int>(row);
       e.model = rr.string("model", true);
-      if (e.model != "luding" && e.model != "hertz") throw InputError(at + ": model must be \"luding\" or \"hertz\"");
+      if (e.model != "luding" && e.model != "hertz")
+        throw InputError(at + ": model must be \"luding\" or \"hertz\"");
       e.bed = rr.string("bed", true);
       e.config = (dir / rr.string("config", true)).lexically_normal();
       e.estimated_particles = rr.number("estimated_particles", false, 0);
       e.estimated_steps = rr.number("estimated_steps", false, 0);
       rr.finish();
-      if (!names.insert(e.name).second) throw InputError(where + ": the name \"" + e.name + "\" is used twice");
-      if (!fs::exists(e.config)) throw InputError(at + " (" + e.name + "): no such file " + e.config.string());
+      if (!names.insert(e.name).second)
+        throw InputError(where + ": the name \"" + e.name + "\" is used twice");
+      if (!fs::exists(e.config))
+        throw InputError(at + " (" + e.name + "): no such file " + e.config.string());
       (void)s.bed(e.bed);
       s.runs.push_back(e);
     }
@@ -306,7 +323,8 @@ std::vector<int> parse_run_list(const std::string& text) {
     const auto dash = item.find('-');
     auto one = [&](const std::string& s) {
       const double v = parse_number(s, where);
-      if (v != std::floor(v) || v < 1 || v > 1e6) throw InputError(cat({where, ": \"", s, "\" is not a run number"}));
+      if (v != std::floor(v) || v < 1 || v > 1e6)
+        throw InputError(cat({where, ": \"", s, "\" is not a run number"}));
       return static_cast<int>(v);
     };
     if (dash == std::string::npos) {
@@ -314,7 +332,8 @@ std::vector<int> parse_run_list(const std::string& text) {
     } else {
       const int a = one(item.substr(0, dash)), b = one(item.substr(dash + 1));
       if (b < a) throw InputError(cat({where, ": the range ", item, " is empty"}));
-      for (int v = a; v <= b; ++v) out.push_back(v);
+      for (int v = a; v <= b; ++v)
+        out.push_back(v);
     }
   }
   std::sort(out.begin(), out.end());
@@ -322,11 +341,13 @@ std::vector<int> parse_run_list(const std::string& text) {
   return out;
 }
 
-std::vector<RunEntry> select_runs(const Suite& suite, const std::vector<int>& runs, const std::string& model) {
+std::vector<RunEntry> select_runs(const Suite& suite, const std::vector<int>& runs,
+                                  const std::string& model) {
   if (!model.empty() && model != "all" && model != "luding" && model != "hertz")
     throw InputError("--model " + model + ": must be luding, hertz or all");
   for (int r : runs)
-    if (std::none_of(suite.runs.begin(), suite.runs.end(), [&](const RunEntry& e) { return e.table4_run == r; }))
+    if (std::none_of(suite.runs.begin(), suite.runs.end(),
+                     [&](const RunEntry& e) { return e.table4_run == r; }))
       throw InputError("--runs: suite " + suite.name + " has no Table 4 run " + std::to_string(r));
   std::vector<RunEntry> out;
   for (const RunEntry& e : suite.runs) {
@@ -334,7 +355,8 @@ std::vector<RunEntry> select_runs(const Suite& suite, const std::vector<int>& ru
     if (!model.empty() && model != "all" && e.model != model) continue;
     out.push_back(e);
   }
-  if (out.empty()) throw InputError("suite " + suite.name + ": no run matches the selection (--runs, --model)");
+  if (out.empty())
+    throw InputError("suite " + suite.name + ": no run matches the selection (--runs, --model)");
   return out;
 }
 
@@ -401,7 +423,8 @@ TraceComparison compare_traces(const Trace& reference, const Trace& fresh, const
     }
     c.datasets.push_back(d);
   };
-  for (const std::string& n : reference.names) diff_one(n);
+  for (const std::string& n : reference.names)
+    diff_one(n);
   for (const std::string& n : fresh.names)
     if (!find(reference, n)) diff_one(n);
   if (const auto* m = find(reference, "mass"); m && !m->empty()) c.reference_final_mass = m->back();
@@ -425,7 +448,8 @@ std::string TraceComparison::describe(const std::string& label, bool verbose) co
     o << "\n";
     if (!verbose) return o.str();
   } else {
-    o << "FAIL " << label << ": " << failing << " of " << datasets.size() << " datasets differ from the reference\n";
+    o << "FAIL " << label << ": " << failing << " of " << datasets.size()
+      << " datasets differ from the reference\n";
   }
   o << strprintf("  final mass: %.6f mg (reference) -> %.6f mg (new), %+.4g %%\n", reference_final_mass * 1e6,
                  new_final_mass * 1e6, change);
@@ -446,8 +470,9 @@ std::string TraceComparison::describe(const std::string& label, bool verbose) co
         ref = fresh_value = "(length)";
       }
     }
-    o << strprintf("  %-20s %11s %9zu %-24s %-15s %-15s %10.3g %10.3g\n", d.name.c_str(), samples_text.c_str(),
-                   d.differing, first.c_str(), ref.c_str(), fresh_value.c_str(), d.max_abs, d.max_rel);
+    o << strprintf("  %-20s %11s %9zu %-24s %-15s %-15s %10.3g %10.3g\n", d.name.c_str(),
+                   samples_text.c_str(), d.differing, first.c_str(), ref.c_str(), fresh_value.c_str(),
+                   d.max_abs, d.max_rel);
   }
   return o.str();
 }
@@ -457,7 +482,8 @@ std::string TraceComparison::describe(const std::string& label, bool verbose) co
 std::string report_table(const std::vector<ReportRow>& rows) {
   std::ostringstream o;
   o << "| run | n [cph] | d [mm] | cl [mm] | h [mm] | experiment [mg] | thesis Hertz [mg] | dev [%] "
-       "| this engine Hertz [mg] | dev [%] | thesis Luding [mg] | dev [%] | this engine Luding [mg] | dev [%] |\n";
+       "| this engine Hertz [mg] | dev [%] | thesis Luding [mg] | dev [%] | this engine Luding [mg] | dev "
+       "[%] |\n";
   o << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   std::vector<double> th, eh, tl, el;
   auto mass = [](const std::optional<double>& m) { return m ? strprintf("%.2f", *m) : std::string("-"); };
@@ -474,14 +500,16 @@ std::string report_table(const std::vector<ReportRow>& rows) {
       el.push_back(deviation_pct(*r.luding_mg, t.experiment_mg));
       dl = strprintf("%+.2f", el.back());
     }
-    o << strprintf("| %d | %g | %g | %g | %g | %.1f | %.1f | %+.2f | ", t.run, t.n_cph, t.d_mm, t.cl_mm, t.h_mm,
-                   t.experiment_mg, t.hertz_mg, t.hertz_dev_pct)
+    o << strprintf("| %d | %g | %g | %g | %g | %.1f | %.1f | %+.2f | ", t.run, t.n_cph, t.d_mm, t.cl_mm,
+                   t.h_mm, t.experiment_mg, t.hertz_mg, t.hertz_dev_pct)
       << mass(r.hertz_mg) << " | " << dh << strprintf(" | %.1f | %+.2f | ", t.luding_mg, t.luding_dev_pct)
       << mass(r.luding_mg) << " | " << dl << " |\n";
   }
-  auto mean = [](const std::vector<double>& v) { return v.empty() ? std::string("-") : strprintf("%.2f", mean_abs(v)); };
-  o << "| **mean \\|dev\\|** | | | | | | | " << mean(th) << " | | " << mean(eh) << " | | " << mean(tl) << " | | "
-    << mean(el) << " |\n";
+  auto mean = [](const std::vector<double>& v) {
+    return v.empty() ? std::string("-") : strprintf("%.2f", mean_abs(v));
+  };
+  o << "| **mean \\|dev\\|** | | | | | | | " << mean(th) << " | | " << mean(eh) << " | | " << mean(tl)
+    << " | | " << mean(el) << " |\n";
   return o.str();
 }
 
@@ -490,7 +518,9 @@ std::string report_table(const std::vector<ReportRow>& rows) {
 namespace {
 
 std::atomic<bool> validate_stop{false};
-extern "C" void validate_on_signal(int /*sig*/) { validate_stop.store(true); }
+extern "C" void validate_on_signal(int /*sig*/) {
+  validate_stop.store(true);
+}
 
 enum class TaskState { pending, running, done, failed, reused };
 
@@ -512,8 +542,10 @@ std::string quote_command(const std::vector<std::string>& argv) {
   std::string s;
   for (const std::string& a : argv) {
     if (!s.empty()) s += ' ';
-    if (a.find_first_of(" '\"\\$") == std::string::npos) s += a;
-    else s += "'" + a + "'";
+    if (a.find_first_of(" '\"\\$") == std::string::npos)
+      s += a;
+    else
+      s += "'" + a + "'";
   }
   return s;
 }
@@ -526,7 +558,8 @@ pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
   posix_spawn_file_actions_addclose(&actions, STDIN_FILENO);
   std::vector<char*> args;
   args.reserve(argv.size() + 1);
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  for (const std::string& a : argv)
+    args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   pid_t pid = -1;
   const int rc = posix_spawn(&pid, argv[0].c_str(), &actions, nullptr, args.data(), environ);
@@ -539,9 +572,11 @@ std::string log_tail(const fs::path& log, std::size_t lines) {
   std::ifstream in(log);
   std::vector<std::string> all;
   std::string line;
-  while (std::getline(in, line)) all.push_back(line);
+  while (std::getline(in, line))
+    all.push_back(line);
   std::string out;
-  for (std::size_t k = all.size() > lines ? all.size() - lines : 0; k < all.size(); ++k) out += "    | " + all[k] + "\n";
+  for (std::size_t k = all.size() > lines ? all.size() - lines : 0; k < all.size(); ++k)
+    out += "    | " + all[k] + "\n";
   return out;
 }
 
@@ -557,13 +592,15 @@ bool run_tasks(std::vector<Task>& tasks, int jobs) {
   while (true) {
     if (validate_stop.load() && !signalled) {
       signalled = true;
-      std::fprintf(stderr, "dosator validate: interrupted; stopping the running jobs (they write checkpoints)\n");
+      std::fprintf(stderr,
+                   "dosator validate: interrupted; stopping the running jobs (they write checkpoints)\n");
       for (Task& t : tasks)
         if (t.state == TaskState::running) ::kill(t.pid, SIGTERM);
     }
     // Dependencies that failed fail their runs.
     for (Task& t : tasks)
-      if (t.state == TaskState::pending && t.dependency >= 0 && tasks[t.dependency].state == TaskState::failed) {
+      if (t.state == TaskState::pending && t.dependency >= 0 &&
+          tasks[t.dependency].state == TaskState::failed) {
         t.state = TaskState::failed;
         t.exit_code = -1;
         ++finished;
@@ -606,13 +643,14 @@ bool run_tasks(std::vector<Task>& tasks, int jobs) {
       --running;
       ++finished;
       t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t.start).count();
-      t.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+      t.exit_code =
+          WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
       t.state = t.exit_code == 0 ? TaskState::done : TaskState::failed;
       if (t.exit_code == 0) {
         std::printf("[%zu/%zu] done  %s (%.0f s)\n", finished, total, t.name.c_str(), t.seconds);
       } else {
-        std::printf("[%zu/%zu] FAILED %s (exit %d after %.0f s): %s\n%s", finished, total, t.name.c_str(), t.exit_code,
-                    t.seconds, quote_command(t.argv).c_str(), log_tail(t.log, 15).c_str());
+        std::printf("[%zu/%zu] FAILED %s (exit %d after %.0f s): %s\n%s", finished, total, t.name.c_str(),
+                    t.exit_code, t.seconds, quote_command(t.argv).c_str(), log_tail(t.log, 15).c_str());
       }
       std::fflush(stdout);
     }
@@ -632,16 +670,18 @@ std::string stored_config(const fs::path& file, const std::vector<std::string>& 
   std::ostringstream text;
   text << in.rdbuf();
   std::string out = text.str();
-  for (const std::string& o : sets) out += "\n# --set " + o;
+  for (const std::string& o : sets)
+    out += "\n# --set " + o;
   return out;
 }
 
-// True if `output` (a bed or trace file) exists and was written from exactly this configuration.
+// True if `output` (a bed or trace file) exists and was written from this configuration (same keys and
+// values, comments and number layout aside: same_configuration).
 bool written_from(const fs::path& output, const std::string& config) {
   if (!fs::exists(output)) return false;
   try {
     const h5::File f = h5::File::open(output);
-    return f.has_attribute("config") && f.string_attribute("config") == config;
+    return f.has_attribute("config") && same_configuration(f.string_attribute("config"), config);
   } catch (const std::exception&) {
     return false;
   }
@@ -688,8 +728,8 @@ std::string bed_table(const Suite& suite, const std::vector<std::string>& names,
   return o.str();
 }
 
-int write_full_report(const Suite& suite, const ValidateOptions& o, const fs::path& work, const fs::path& report_dir,
-                      const fs::path& program) {
+int write_full_report(const Suite& suite, const ValidateOptions& o, const fs::path& work,
+                      const fs::path& report_dir, const fs::path& program) {
   const std::vector<Table4Row> table4 = read_table4(suite.table4);
   fs::create_directories(report_dir);
   std::vector<ReportRow> rows;
@@ -713,8 +753,10 @@ int write_full_report(const Suite& suite, const ValidateOptions& o, const fs::pa
       by_model[e.model].push_back(trace);
       if (std::find(beds_used.begin(), beds_used.end(), e.bed) == beds_used.end()) beds_used.push_back(e.bed);
       const double steps = tr.number_attributes.count("steps") ? tr.number_attributes.at("steps") : 0;
-      const double particles = tr.number_attributes.count("particles") ? tr.number_attributes.at("particles") : 0;
-      traces_md << strprintf("| %s | %.0f | %.0f | %.4f |\n", e.name.c_str(), particles, steps, m.back() * 1e6);
+      const double particles =
+          tr.number_attributes.count("particles") ? tr.number_attributes.at("particles") : 0;
+      traces_md << strprintf("| %s | %.0f | %.0f | %.4f |\n", e.name.c_str(), particles, steps,
+                             m.back() * 1e6);
     }
     if (!plots.empty()) per_run_plots.emplace_back(strprintf("run%02d", t.run), plots);
     rows.push_back(row);
@@ -722,7 +764,8 @@ int write_full_report(const Suite& suite, const ValidateOptions& o, const fs::pa
   // Plots through `dosator plot` (the same script as for any trace).
   auto plot = [&](const std::vector<fs::path>& traces, const fs::path& png) {
     std::vector<std::string> argv = {program.string(), "plot"};
-    for (const fs::path& t : traces) argv.push_back(t.string());
+    for (const fs::path& t : traces)
+      argv.push_back(t.string());
     argv.emplace_back("--out");
     argv.push_back(png.string());
     const fs::path log = work / "logs" / (png.stem().string() + ".plot.log");
@@ -747,15 +790,23 @@ int write_full_report(const Suite& suite, const ValidateOptions& o, const fs::pa
   const std::string table = report_table(rows);
   write_file_atomically(report_dir / "README.md", [&](std::ostream& out) {
     out << "# Validation report: suite " << suite.name << "\n\n"
-        << "Written by `dosator validate --suite " << suite.name << "` (dosator " << version << ") from the traces in `"
-        << work.string() << "`. Thesis Table 4 (`validation/table4-validation.csv`); gap z_e = 0.6 mm in all runs; "
-        << "this engine's mass is the chamber mass at the end of the withdrawal (last trace sample); deviation = "
-        << "100 (m - m_exp) / m_exp. Runs not yet simulated show `-`; the mean |dev| is over the rows with a value.\n\n"
-        << "Scale: " << suite.description << ".\n\n" << table << "\n## Beds\n\n"
-        << bed_table(suite, beds_used, work / "beds") << "\nThesis (3.2.3): Luding 819.1 kg/m^3 at v_set = 0.8 m/s, "
-        << "Hertz 807.6 kg/m^3 at v_set = 0.6 m/s.\n\n## Traces\n\n| run | particles | steps | final mass [mg] |\n"
-        << "|---|---:|---:|---:|\n" << traces_md.str() << "\n## Plots\n\nrho_rel and piston pressure over z_rel "
-        << "(dipping solid, withdrawal dashed) and the chamber mass over time.\n\n" << plots_md.str() << "\n";
+        << "Written by `dosator validate --suite " << suite.name << "` (dosator " << version
+        << ") from the traces in `" << work.string()
+        << "`. Thesis Table 4 (`validation/table4-validation.csv`); gap z_e = 0.6 mm in all runs; "
+        << "this engine's mass is the chamber mass at the end of the withdrawal (last trace sample); "
+           "deviation = "
+        << "100 (m - m_exp) / m_exp. Runs not yet simulated show `-`; the mean |dev| is over the rows with a "
+           "value.\n\n"
+        << "Scale: " << suite.description << ".\n\n"
+        << table << "\n## Beds\n\n"
+        << bed_table(suite, beds_used, work / "beds")
+        << "\nThesis (3.2.3): Luding 819.1 kg/m^3 at v_set = 0.8 m/s, "
+        << "Hertz 807.6 kg/m^3 at v_set = 0.6 m/s.\n\n## Traces\n\n| run | particles | steps | final mass "
+           "[mg] |\n"
+        << "|---|---:|---:|---:|\n"
+        << traces_md.str() << "\n## Plots\n\nrho_rel and piston pressure over z_rel "
+        << "(dipping solid, withdrawal dashed) and the chamber mass over time.\n\n"
+        << plots_md.str() << "\n";
   });
   std::printf("\n%s\nreport: %s\n", table.c_str(), (report_dir / "README.md").c_str());
   (void)o;
@@ -771,7 +822,8 @@ int run_validation(const ValidateOptions& o) {
   if (o.jobs < 1) throw InputError("--jobs " + std::to_string(o.jobs) + ": must be >= 1");
   if (o.threads < 0) throw InputError("--threads " + std::to_string(o.threads) + ": must be >= 0");
   if (o.update_reference && suite.reference_dir.empty())
-    throw InputError(suite.file.string() + ": suite " + suite.name + " has no reference folder (no --update-reference)");
+    throw InputError(suite.file.string() + ": suite " + suite.name +
+                     " has no reference folder (no --update-reference)");
   const bool reuse = o.fresh ? false : (o.reuse || suite.reuse);
   const fs::path work = fs::absolute(o.work.empty() ? fs::path("out/validation") / suite.name : o.work);
   const fs::path program = o.program.empty() ? fs::read_symlink("/proc/self/exe") : o.program;
@@ -795,7 +847,8 @@ int run_validation(const ValidateOptions& o) {
     t.name = b.name;
     t.output = work / "beds" / (b.name + ".h5");
     t.log = work / "logs" / (b.name + ".log");
-    t.argv = {program.string(), "bed", b.config.string(), "--out", t.output.string(), "--threads", std::to_string(threads)};
+    t.argv = {program.string(),  "bed",       b.config.string(),      "--out",
+              t.output.string(), "--threads", std::to_string(threads)};
     t.cost = e.estimated_cost();
     if (reuse && written_from(t.output, stored_config(b.config, {}))) t.state = TaskState::reused;
     bed_task[e.bed] = static_cast<int>(tasks.size());
@@ -808,8 +861,15 @@ int run_validation(const ValidateOptions& o) {
     t.output = work / "traces" / (e.name + ".h5");
     t.log = work / "logs" / (e.name + ".log");
     t.cost = e.estimated_cost();
-    t.argv = {program.string(), "dose", e.config.string(), "--bed", tasks[t.dependency].output.string(), "--out",
-              t.output.string(), "--threads", std::to_string(threads)};
+    t.argv = {program.string(),
+              "dose",
+              e.config.string(),
+              "--bed",
+              tasks[t.dependency].output.string(),
+              "--out",
+              t.output.string(),
+              "--threads",
+              std::to_string(threads)};
     for (const std::string& s : o.sets) {
       t.argv.emplace_back("--set");
       t.argv.push_back(s);
@@ -817,8 +877,10 @@ int run_validation(const ValidateOptions& o) {
     const bool bed_reused = tasks[t.dependency].state == TaskState::reused;
     const fs::path checkpoint = t.output.string() + ".checkpoint.h5";
     const bool same_config = reuse && bed_reused && written_from(t.output, stored_config(e.config, o.sets));
-    if (same_config && complete_trace(t.output)) t.state = TaskState::reused;
-    else if (same_config && fs::exists(checkpoint)) t.argv.emplace_back("--resume");
+    if (same_config && complete_trace(t.output))
+      t.state = TaskState::reused;
+    else if (same_config && fs::exists(checkpoint))
+      t.argv.emplace_back("--resume");
     tasks.push_back(t);
   }
 
@@ -826,8 +888,8 @@ int run_validation(const ValidateOptions& o) {
               suite.name.c_str(), suite.file.c_str(), runs.size(), o.jobs, threads, work.c_str());
   // Rough: ~4.5 M particle-steps/s per thread (measured: 2.6-6.4 single-threaded on a loaded 2-core machine).
   const double rate = 4.5e6 * threads * std::min<double>(o.jobs, static_cast<double>(runs.size()));
-  std::printf("  estimated %.3g particle-steps (about %.1f min at 4.5 M particle-steps/s per thread)\n", total_cost,
-              total_cost / rate / 60);
+  std::printf("  estimated %.3g particle-steps (about %.1f min at 4.5 M particle-steps/s per thread)\n",
+              total_cost, total_cost / rate / 60);
   for (const Task& t : tasks)
     if (t.state == TaskState::reused) std::printf("  reusing %s\n", t.output.c_str());
   if (o.dry_run) {
@@ -853,7 +915,9 @@ int run_validation(const ValidateOptions& o) {
   std::signal(SIGTERM, old_term);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!completed) {
-    std::printf("dosator validate: interrupted after %.0f s; rerun the same command (with --reuse) to continue\n", wall);
+    std::printf(
+        "dosator validate: interrupted after %.0f s; rerun the same command (with --reuse) to continue\n",
+        wall);
     return 130;
   }
 
@@ -869,8 +933,9 @@ int run_validation(const ValidateOptions& o) {
 
   // Compare with (or write) the references.
   if (!suite.reference_dir.empty()) {
-    std::printf("\n%s with %s (tolerance rel %g, abs %g%s):\n", o.update_reference ? "updating references" : "comparing",
-                suite.reference_dir.c_str(), tol.rel, tol.abs, tol.rel == 0 && tol.abs == 0 ? ": bitwise" : "");
+    std::printf("\n%s with %s (tolerance rel %g, abs %g%s):\n",
+                o.update_reference ? "updating references" : "comparing", suite.reference_dir.c_str(),
+                tol.rel, tol.abs, tol.rel == 0 && tol.abs == 0 ? ": bitwise" : "");
     for (const Task& t : tasks) {
       if (t.is_bed || (t.state != TaskState::done && t.state != TaskState::reused)) continue;
       const fs::path ref = suite.reference_dir / (t.name + ".h5");
@@ -880,17 +945,21 @@ int run_validation(const ValidateOptions& o) {
         if (fs::exists(ref)) {
           const TraceComparison c = compare_traces(read_trace(ref), fresh, Tolerance{});
           if (c.bitwise()) {
-            std::printf("  %-14s unchanged (bitwise); final mass %.6f mg\n", t.name.c_str(), c.new_final_mass * 1e6);
+            std::printf("  %-14s unchanged (bitwise); final mass %.6f mg\n", t.name.c_str(),
+                        c.new_final_mass * 1e6);
             continue;
           }
           std::size_t changed = 0;
-          for (const DatasetDiff& d : c.datasets) changed += d.passes() ? 0 : 1;
-          what = strprintf("changed: final mass %.6f -> %.6f mg (%+.4g %%), %zu of %zu datasets differ",
-                           c.reference_final_mass * 1e6, c.new_final_mass * 1e6,
-                           deviation_pct(c.new_final_mass, c.reference_final_mass), changed, c.datasets.size());
+          for (const DatasetDiff& d : c.datasets)
+            changed += d.passes() ? 0 : 1;
+          what =
+              strprintf("changed: final mass %.6f -> %.6f mg (%+.4g %%), %zu of %zu datasets differ",
+                        c.reference_final_mass * 1e6, c.new_final_mass * 1e6,
+                        deviation_pct(c.new_final_mass, c.reference_final_mass), changed, c.datasets.size());
         } else {
           const std::vector<double>& m = fresh.column("mass");
-          what = strprintf("new reference: final mass %.6f mg, %zu samples", m.empty() ? 0.0 : m.back() * 1e6, m.size());
+          what = strprintf("new reference: final mass %.6f mg, %zu samples", m.empty() ? 0.0 : m.back() * 1e6,
+                           m.size());
         }
         fs::create_directories(suite.reference_dir);
         write_trace(ref, fresh); // atomic
@@ -898,8 +967,8 @@ int run_validation(const ValidateOptions& o) {
         continue;
       }
       if (!fs::exists(ref)) {
-        std::printf("FAIL %s: no reference %s (create it deliberately with --update-reference)\n", t.name.c_str(),
-                    ref.c_str());
+        std::printf("FAIL %s: no reference %s (create it deliberately with --update-reference)\n",
+                    t.name.c_str(), ref.c_str());
         ++failures;
         continue;
       }
@@ -915,8 +984,8 @@ int run_validation(const ValidateOptions& o) {
     write_full_report(suite, o, work, report_dir, program);
   }
 
-  std::printf("\ndosator validate: suite %s: %zu run(s) in %.0f s, %d failure(s)\n", suite.name.c_str(), runs.size(),
-              wall, failures);
+  std::printf("\ndosator validate: suite %s: %zu run(s) in %.0f s, %d failure(s)\n", suite.name.c_str(),
+              runs.size(), wall, failures);
   return failures == 0 ? 0 : 1;
 }
 

@@ -1,6 +1,7 @@
 // Invalid input is rejected with dosator::InputError naming the parameter, its value and the allowed
 // range: every check of parameters.cpp validate(), of ContactCase validation, of load_contact_case (unknown
 // keys, wrong types, bad choices, malformed --set) and the engine's own construction checks.
+#include "dosator/config.hpp"
 #include "dosator/contact_case.hpp"
 #include "dosator/contact_runner.hpp"
 #include "dosator/error.hpp"
@@ -36,7 +37,8 @@ void expect_input_error(const std::function<void()>& f, const std::vector<std::s
   } catch (const InputError& e) {
     const std::string msg = e.what();
     for (const std::string& part : parts)
-      EXPECT_NE(msg.find(part), std::string::npos) << label << ": message \"" << msg << "\" lacks \"" << part << "\"";
+      EXPECT_NE(msg.find(part), std::string::npos)
+          << label << ": message \"" << msg << "\" lacks \"" << part << "\"";
     return;
   } catch (const std::exception& e) {
     ADD_FAILURE() << label << ": threw a non-InputError: " << e.what();
@@ -80,11 +82,21 @@ struct ParamCase {
 // Protects every Hertz parameter check: name, printed value and range in the message, with the context.
 TEST(Validation, HertzParametersRejected) {
   const std::vector<ParamCase<HertzParameters>> cases = {
-      {"Y = 0", [](HertzParameters& p) { p.youngs_modulus = 0.0; }, {"youngs_modulus = 0", "must be > 0 and finite"}},
-      {"Y < 0", [](HertzParameters& p) { p.youngs_modulus = -5.0; }, {"youngs_modulus = -5", "> 0 and finite"}},
-      {"Y inf", [](HertzParameters& p) { p.youngs_modulus = kInf; }, {"youngs_modulus = inf", "> 0 and finite"}},
-      {"Y nan", [](HertzParameters& p) { p.youngs_modulus = kNaN; }, {"youngs_modulus = nan", "> 0 and finite"}},
-      {"nu = 0.5", [](HertzParameters& p) { p.poisson_ratio = 0.5; }, {"poisson_ratio = 0.5", "must be in (-1, 0.5)"}},
+      {"Y = 0",
+       [](HertzParameters& p) { p.youngs_modulus = 0.0; },
+       {"youngs_modulus = 0", "must be > 0 and finite"}},
+      {"Y < 0",
+       [](HertzParameters& p) { p.youngs_modulus = -5.0; },
+       {"youngs_modulus = -5", "> 0 and finite"}},
+      {"Y inf",
+       [](HertzParameters& p) { p.youngs_modulus = kInf; },
+       {"youngs_modulus = inf", "> 0 and finite"}},
+      {"Y nan",
+       [](HertzParameters& p) { p.youngs_modulus = kNaN; },
+       {"youngs_modulus = nan", "> 0 and finite"}},
+      {"nu = 0.5",
+       [](HertzParameters& p) { p.poisson_ratio = 0.5; },
+       {"poisson_ratio = 0.5", "must be in (-1, 0.5)"}},
       {"nu = -1", [](HertzParameters& p) { p.poisson_ratio = -1.0; }, {"poisson_ratio = -1", "in (-1, 0.5)"}},
       {"e = 0", [](HertzParameters& p) { p.restitution = 0.0; }, {"restitution = 0", "must be in (0, 1]"}},
       {"e > 1", [](HertzParameters& p) { p.restitution = 1.5; }, {"restitution = 1.5", "in (0, 1]"}},
@@ -113,17 +125,25 @@ TEST(Validation, LudingParametersRejected) {
   const std::vector<ParamCase<LudingParameters>> cases = {
       {"k1 = 0", [](LudingParameters& p) { p.k1 = 0.0; }, {"k1 = 0", "must be > 0 and finite"}},
       {"k1 nan", [](LudingParameters& p) { p.k1 = kNaN; }, {"k1 = nan", "> 0 and finite"}},
-      {"k2max < k1", [](LudingParameters& p) { p.k2max = 50.0; }, {"k2max = 50", "must be >= k1 = 100 (0 < k1 <= k2max)"}},
+      {"k2max < k1",
+       [](LudingParameters& p) { p.k2max = 50.0; },
+       {"k2max = 50", "must be >= k1 = 100 (0 < k1 <= k2max)"}},
       {"k2max inf", [](LudingParameters& p) { p.k2max = kInf; }, {"k2max = inf", ">= k1 = 100"}},
       {"kc < 0", [](LudingParameters& p) { p.kc = -1.0; }, {"kc = -1", ">= 0 and finite"}},
       {"phi_f > 1", [](LudingParameters& p) { p.phi_f = 1.5; }, {"phi_f = 1.5", "must be in [0, 1]"}},
       {"phi_f < 0", [](LudingParameters& p) { p.phi_f = -0.25; }, {"phi_f = -0.25", "in [0, 1]"}},
-      {"f0 > 0", [](LudingParameters& p) { p.f0 = 0.5; }, {"f0 = 0.5", "must be <= 0 (a pull-off force is attractive)"}},
+      {"f0 > 0",
+       [](LudingParameters& p) { p.f0 = 0.5; },
+       {"f0 = 0.5", "must be <= 0 (a pull-off force is attractive)"}},
       {"f0 nan", [](LudingParameters& p) { p.f0 = kNaN; }, {"f0 = nan", "<= 0"}},
       {"e = 0", [](LudingParameters& p) { p.restitution = 0.0; }, {"restitution = 0", "in (0, 1]"}},
       {"e > 1", [](LudingParameters& p) { p.restitution = 2.0; }, {"restitution = 2", "in (0, 1]"}},
       {"mu_s < 0", [](LudingParameters& p) { p.mu_s = -0.5; }, {"mu_s = -0.5", ">= 0 and finite"}},
-      {"mu_d > mu_s", [](LudingParameters& p) { p.mu_s = 0.5; p.mu_d = 0.75; },
+      {"mu_d > mu_s",
+       [](LudingParameters& p) {
+         p.mu_s = 0.5;
+         p.mu_d = 0.75;
+       },
        {"mu_d = 0.75", "must be in [0, mu_s] with mu_s = 0.5"}},
       {"mu_d < 0", [](LudingParameters& p) { p.mu_d = -0.25; }, {"mu_d = -0.25", "in [0, mu_s]"}},
       {"f_k = 0", [](LudingParameters& p) { p.f_k = 0.0; }, {"f_k = 0", "> 0 and finite"}},
@@ -150,7 +170,11 @@ TEST(Validation, LudingParametersRejected) {
 TEST(Validation, ContactCaseRejected) {
   const std::vector<ParamCase<ContactCase>> cases = {
       {"radius", [](ContactCase& c) { c.radius = 0.0; }, {"radius = 0", "> 0 and finite"}},
-      {"partner_radius", [](ContactCase& c) { c.partner = PartnerKind::particle; c.partner_radius = -1.0; },
+      {"partner_radius",
+       [](ContactCase& c) {
+         c.partner = PartnerKind::particle;
+         c.partner_radius = -1.0;
+       },
        {"partner_radius = -1", "> 0 and finite"}},
       {"density", [](ContactCase& c) { c.density = -2.0; }, {"density = -2", "> 0 and finite"}},
       {"dt", [](ContactCase& c) { c.dt = 0.0; }, {"dt = 0", "> 0 and finite"}},
@@ -159,13 +183,35 @@ TEST(Validation, ContactCaseRejected) {
       {"vz", [](ContactCase& c) { c.vz = kNaN; }, {"vz = nan", "out of range"}},
       {"vx", [](ContactCase& c) { c.vx = kInf; }, {"vx = inf", "out of range"}},
       {"omega_y", [](ContactCase& c) { c.omega_y = -kInf; }, {"omega_y = -inf", "out of range"}},
-      {"gap", [](ContactCase& c) { c.radius = 0.5; c.gap = -0.75; }, {"gap = -0.75", "must be in (-0.5, "}},
-      {"gap particle", [](ContactCase& c) { c.partner = PartnerKind::particle; c.radius = 0.5; c.partner_radius = 0.25; c.gap = -0.25; },
+      {"gap",
+       [](ContactCase& c) {
+         c.radius = 0.5;
+         c.gap = -0.75;
+       },
+       {"gap = -0.75", "must be in (-0.5, "}},
+      {"gap particle",
+       [](ContactCase& c) {
+         c.partner = PartnerKind::particle;
+         c.radius = 0.5;
+         c.partner_radius = 0.25;
+         c.gap = -0.25;
+       },
        {"gap = -0.25", "in (-0.25, "}},
       {"output_every", [](ContactCase& c) { c.output_every = 0; }, {"output_every = 0", "must be >= 1"}},
-      {"steps", [](ContactCase& c) { c.dt = 1e-9; c.duration = 10.0; }, {"duration / dt = ", "must be <= 2e9"}},
-      {"hertz table", [](ContactCase& c) { c.hertz.poisson_ratio = 0.5; }, {"case [hertz]: poisson_ratio = 0.5"}},
-      {"luding table", [](ContactCase& c) { c.model = ContactModelKind::luding; c.luding.k1 = -2.0; },
+      {"steps",
+       [](ContactCase& c) {
+         c.dt = 1e-9;
+         c.duration = 10.0;
+       },
+       {"duration / dt = ", "must be <= 2e9"}},
+      {"hertz table",
+       [](ContactCase& c) { c.hertz.poisson_ratio = 0.5; },
+       {"case [hertz]: poisson_ratio = 0.5"}},
+      {"luding table",
+       [](ContactCase& c) {
+         c.model = ContactModelKind::luding;
+         c.luding.k1 = -2.0;
+       },
        {"case [luding]: k1 = -2", "> 0 and finite"}},
   };
   for (const auto& cs : cases) {
@@ -200,8 +246,11 @@ TEST(Validation, ContactCaseFileRejected) {
       {"integer as float", "output_every = 1.5\n", {"output_every = 1.5", "must be an integer"}},
       {"bool as integer", "partner_fixed = 1\n", {"partner_fixed = 1", "must be true or false"}},
       {"model choice", "model = \"hooke\"\n", {"model = ", "hooke", "must be one of \"hertz\", \"luding\""}},
-      {"partner choice", "partner = \"floor\"\n", {"partner = ", "floor", "must be one of \"wall\", \"particle\""}},
-      {"slip variant choice", "model = \"luding\"\n[luding]\nslip_variant = \"sticky\"\n",
+      {"partner choice",
+       "partner = \"floor\"\n",
+       {"partner = ", "floor", "must be one of \"wall\", \"particle\""}},
+      {"slip variant choice",
+       "model = \"luding\"\n[luding]\nslip_variant = \"sticky\"\n",
        {"luding.slip_variant = ", "sticky", "must be one of \"liggghts\", \"hold\""}},
       {"choice as number", "model = 3\n", {"model = 3", "must be a string"}},
       {"syntax error", "radius = \n", {":1:"}},
@@ -217,11 +266,14 @@ TEST(Validation, ContactCaseFileRejected) {
     parts.push_back(file.string());
     expect_input_error([&] { load_contact_case(file, {}); }, parts, c.label);
   }
-  expect_input_error([&] { load_contact_case(dir.write("x", "") .parent_path() / "missing.toml", {}); },
+  expect_input_error([&] { load_contact_case(dir.write("x", "").parent_path() / "missing.toml", {}); },
                      {"missing.toml", "cannot open the file"}, "missing file");
   // a valid file loads, with its values
   const ContactCase ok = load_contact_case(
-      dir.write("ok.toml", "model = \"luding\"\nvz = -0.5\noutput_every = 3\n[luding]\nk1 = 200.0\nslip_variant = \"hold\"\n"), {});
+      dir.write(
+          "ok.toml",
+          "model = \"luding\"\nvz = -0.5\noutput_every = 3\n[luding]\nk1 = 200.0\nslip_variant = \"hold\"\n"),
+      {});
   EXPECT_EQ(ok.model, ContactModelKind::luding);
   EXPECT_EQ(ok.vz, -0.5);
   EXPECT_EQ(ok.output_every, 3);
@@ -281,20 +333,45 @@ TEST(Validation, EngineConstructionRejected) {
     s.threads = 1;
     return s;
   };
-  expect_input_error([&] { SimulationSettings s = settings(); s.dt = 0.0; Simulation sim(open, s, {mat}); },
-                     {"simulation: dt = 0", "> 0 and finite"}, "dt");
-  expect_input_error([&] { SimulationSettings s = settings(); s.drag_rate = -1.0; Simulation sim(open, s, {mat}); },
-                     {"drag_rate = -1", ">= 0 and finite"}, "drag_rate");
-  expect_input_error([&] { SimulationSettings s = settings(); s.skin = -1.0; Simulation sim(open, s, {mat}); },
-                     {"skin = -1", ">= 0"}, "skin");
+  expect_input_error(
+      [&] {
+        SimulationSettings s = settings();
+        s.dt = 0.0;
+        Simulation sim(open, s, {mat});
+      },
+      {"simulation: dt = 0", "> 0 and finite"}, "dt");
+  expect_input_error(
+      [&] {
+        SimulationSettings s = settings();
+        s.drag_rate = -1.0;
+        Simulation sim(open, s, {mat});
+      },
+      {"drag_rate = -1", ">= 0 and finite"}, "drag_rate");
+  expect_input_error(
+      [&] {
+        SimulationSettings s = settings();
+        s.skin = -1.0;
+        Simulation sim(open, s, {mat});
+      },
+      {"skin = -1", ">= 0"}, "skin");
   expect_input_error([&] { Simulation sim(open, settings(), {}); }, {"at least one material"}, "materials");
-  expect_input_error([&] { Box b; b.lo = {0, 0, 0}; b.hi = {0, 1, 1}; Simulation sim(b, settings(), {mat}); },
-                     {"periodic axis x needs hi > lo"}, "box");
+  expect_input_error(
+      [&] {
+        Box b;
+        b.lo = {0, 0, 0};
+        b.hi = {0, 1, 1};
+        Simulation sim(b, settings(), {mat});
+      },
+      {"periodic axis x needs hi > lo"}, "box");
   Particles p;
   expect_input_error([&] { p.add({0, 0, 0}, 0.0, 1539.0); }, {"radius = 0", "> 0"}, "particle radius");
   expect_input_error([&] { p.add({0, 0, 0}, 1e-4, -1.0); }, {"density = -1", "> 0"}, "particle density");
   expect_input_error([&] { p.add({kNaN, 0, 0}, 1e-4, 1539.0); }, {"must be finite"}, "particle position");
-  expect_input_error([&] { PlaneWall w({0, 0, 0}, {0, 0, 0}); }, {"normal must be a non-zero finite vector"}, "wall");
+  expect_input_error(
+      [&] {
+        PlaneWall w({0, 0, 0}, {0, 0, 0});
+      },
+      {"normal must be a non-zero finite vector"}, "wall");
   expect_input_error(
       [&] {
         Simulation sim(open, settings(), {mat});
@@ -352,4 +429,26 @@ TEST(Validation, EngineConstructionRejected) {
   forced.dt = 1e-6;
   forced.duration = 1e-5;
   EXPECT_NO_THROW(run_contact_case(forced, true)); // --force-dt runs anyway
+}
+
+// Reuse of beds and traces by `dosator validate` keys on the meaning of the configuration, not its layout.
+TEST(SameConfiguration, IgnoresCommentsAndNumberLayoutButNotValuesOrOverrides) {
+  const std::string a =
+      "# run 8\nmodel = \"luding\"\ndt = 1e-7\n[process]\nmachine_speed = 2500\ngap = 0.6e-3\n"
+      "[particles]\ndiameters = [100e-6, 130e-6]\n";
+  const std::string b =
+      "# GENERATED\nmodel = \"luding\"\ndt = 1e-07 # s\n\n[process]\nmachine_speed = 2500.0\n"
+      "gap = 6e-4\n[particles]\ndiameters = [1.0e-4, 1.3e-4]\n";
+  EXPECT_TRUE(dosator::same_configuration(a, b));
+  EXPECT_TRUE(dosator::same_configuration(a + "\n# --set dt=2e-7", b + "\n# --set dt=2e-7"));
+  EXPECT_FALSE(dosator::same_configuration(a + "\n# --set dt=2e-7", b));
+  EXPECT_FALSE(dosator::same_configuration(a + "\n# --set dt=2e-7", b + "\n# --set dt=3e-7"));
+  std::string c = b;
+  c.replace(c.find("2500.0"), 6, "2501.0");
+  EXPECT_FALSE(dosator::same_configuration(a, c));
+  EXPECT_FALSE(dosator::same_configuration(a, b + "seed = 1\n")); // extra key
+  EXPECT_FALSE(dosator::same_configuration(a, "model = \"hertz\"\n" + b.substr(b.find("dt"))));
+  EXPECT_FALSE(dosator::same_configuration("model = \"luding\"\n", "model = 1\n")); // type differs
+  EXPECT_FALSE(dosator::same_configuration("x = [", "x = [ "));                     // not TOML: verbatim only
+  EXPECT_TRUE(dosator::same_configuration("x = [", "x = ["));
 }

@@ -24,7 +24,8 @@ public:
   bool boolean(std::string_view key, bool fallback);
   std::string string(std::string_view key, std::string_view fallback);
   // A string that must be one of `choices`.
-  std::string choice(std::string_view key, std::string_view fallback, const std::vector<std::string>& choices);
+  std::string choice(std::string_view key, std::string_view fallback,
+                     const std::vector<std::string>& choices);
   std::vector<double> number_array(std::string_view key, const std::vector<double>& fallback);
   bool has(std::string_view key) const;
 
@@ -48,8 +49,15 @@ private:
 // per override.
 std::string configuration_text(const std::filesystem::path& file, const std::vector<std::string>& overrides);
 
+// True if two stored configuration texts (configuration_text) mean the same run: the same TOML keys with
+// the same values (integers and floats compared by value, so `2500` equals `2500.0` and `6.0e-3` equals
+// `6e-3`; comments and layout ignored) and the same "# --set" overrides in the same order. Text that does
+// not parse as TOML is compared verbatim. `dosator validate` reuses a bed or trace only if this holds.
+bool same_configuration(std::string_view a, std::string_view b);
+
 // Writes a file atomically: the content goes to a temporary file in the same folder, then is renamed
 // over `path`, so a reader never sees a half-written file. Throws std::runtime_error on I/O failure.
-void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write);
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::function<void(std::ostream&)>& write);
 
 } // namespace dosator
