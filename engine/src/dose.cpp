@@ -9,7 +9,10 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <omp.h>
 #include <sstream>
+#include <thread>
+#include <unistd.h>
 
 namespace dosator {
 
@@ -19,7 +22,7 @@ DoseConfig load_dose_config(const std::filesystem::path& file, const std::vector
   c.source = file.string();
   c.toml_text = configuration_text(file, overrides);
   c.model = r.choice("model", to_string(c.model), {"hertz", "luding"}) == "hertz" ? ContactModelKind::hertz
-                                                                                 : ContactModelKind::luding;
+                                                                                  : ContactModelKind::luding;
   read_material_tables(r, c.model, c.material, "");
   c.floor_material = c.material;
   read_material_tables(r, c.model, c.floor_material, "floor.");
@@ -66,9 +69,26 @@ DoseConfig load_dose_config(const std::filesystem::path& file, const std::vector
 
 namespace {
 
-double attribute(const std::map<std::string, double>& a, const std::string& name, const std::filesystem::path& bed) {
+// "AMD EPYC, 2 cores (host)": where a trace was computed, for the cost columns of reports.
+std::string machine_description() {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line, model = "unknown CPU";
+  while (std::getline(cpuinfo, line))
+    if (line.rfind("model name", 0) == 0) {
+      const std::size_t colon = line.find(':');
+      if (colon != std::string::npos && colon + 2 <= line.size()) model = line.substr(colon + 2);
+      break;
+    }
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  return model + ", " + std::to_string(std::thread::hardware_concurrency()) + " cores (" + host + ")";
+}
+
+double attribute(const std::map<std::string, double>& a, const std::string& name,
+                 const std::filesystem::path& bed) {
   auto it = a.find(name);
-  if (it == a.end()) throw InputError(bed.string() + ": not a dosator bed (attribute '" + name + "' is missing)");
+  if (it == a.end())
+    throw InputError(bed.string() + ": not a dosator bed (attribute '" + name + "' is missing)");
   return it->second;
 }
 
@@ -84,14 +104,16 @@ struct Columns {
 
 } // namespace
 
-DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed_path, const std::filesystem::path& out,
-                     const DoseOptions& options) {
+DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed_path,
+                     const std::filesystem::path& out, const DoseOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  double wall_before = 0; // wall time of earlier segments of a resumed run [s]
   std::map<std::string, std::string> bed_text;
   std::map<std::string, double> bed_numbers;
   Simulation::State bed = read_state(bed_path, &bed_text, &bed_numbers);
   const double bed_height = attribute(bed_numbers, "bed_height", bed_path);
-  const double box_x = attribute(bed_numbers, "box_x", bed_path), box_y = attribute(bed_numbers, "box_y", bed_path);
+  const double box_x = attribute(bed_numbers, "box_x", bed_path),
+               box_y = attribute(bed_numbers, "box_y", bed_path);
   const double density = attribute(bed_numbers, "density", bed_path);
   if (bed.wall_history.size() != 1)
     throw InputError(bed_path.string() + ": a bed has exactly one wall (the floor); this file has " +
@@ -102,8 +124,9 @@ DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed_path,
 
   // Geometry and motion (Eq. 26-30). z0 = h + 1 mm unless given.
   const double z0 = c.start_height > 0 ? c.start_height : bed_height + 1e-3;
-  MotionProfile motion = c.profile == MotionKind::sinusoidal ? sinusoidal_motion(c.machine_speed, z0, c.gap, c.mean_speed)
-                                                             : constant_speed_motion(c.constant_speed, z0, c.gap);
+  MotionProfile motion = c.profile == MotionKind::sinusoidal
+                             ? sinusoidal_motion(c.machine_speed, z0, c.gap, c.mean_speed)
+                             : constant_speed_motion(c.constant_speed, z0, c.gap);
   TubeGeometry g = c.tube;
   g.axis_x = 0.5 * box_x;
   g.axis_y = 0.5 * box_y;
@@ -112,9 +135,9 @@ DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed_path,
   validate(g, c.source + ": [tube]");
   const double outer = 0.5 * g.inner_diameter + g.wall_thickness;
   if (2.0 * outer >= std::min(box_x, box_y))
-    throw InputError(c.source + ": [tube] inner_diameter + 2 wall_thickness = " + std::to_string(2e3 * outer) +
-                     " mm does not fit the bed's periodic box (" + std::to_string(box_x * 1e3) + " x " +
-                     std::to_string(box_y * 1e3) + " mm)");
+    throw InputError(c.source + ": [tube] inner_diameter + 2 wall_thickness = " +
+                     std::to_string(2e3 * outer) + " mm does not fit the bed's periodic box (" +
+                     std::to_string(box_x * 1e3) + " x " + std::to_string(box_y * 1e3) + " mm)");
 
   double r_min = 1e300, r_max = 0;
   for (double r : bed.particles.radius) {
@@ -124,7 +147,8 @@ DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed_path,
   Material particles = c.material;
   particles.density = density;
   const double speed = std::max(motion.v_hat, motion.speed) + 0.5; // tube speed plus settling-scale motion
-  const TimeStepReport ts = time_step_report(c.model, particles.hertz, particles.luding, r_min, density, speed, c.dt);
+  const TimeStepReport ts =
+      time_step_report(c.model, particles.hertz, particles.luding, r_min, density, speed, c.dt);
   check_time_step(ts, c.force_dt, c.source);
 
   SimulationSettings settings;
@@ -150,8 +174,9 @@ DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed_path,
   sim.add_wall(std::move(tube_owner));
   sim.prepare();
 
-  const std::filesystem::path checkpoint =
-      options.checkpoint.empty() ? std::filesystem::path(out.string() + ".checkpoint.h5") : options.checkpoint;
+  const std::filesystem::path checkpoint = options.checkpoint.empty()
+                                               ? std::filesystem::path(out.string() + ".checkpoint.h5")
+                                               : options.checkpoint;
   Columns cols;
   cols.define("t", "s");
   cols.define("z", "m");
@@ -175,16 +200,20 @@ DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed_path,
     std::map<std::string, std::string> ck_text;
     Simulation::State s = read_state(checkpoint, &ck_text, nullptr);
     if (ck_text["config"] != c.toml_text || ck_text["bed"] != std::filesystem::absolute(bed_path).string())
-      throw InputError(checkpoint.string() + ": the checkpoint was written by a different configuration or bed; "
-                                             "start without --resume");
+      throw InputError(checkpoint.string() +
+                       ": the checkpoint was written by a different configuration or bed; "
+                       "start without --resume");
     const long saved_steps = s.steps;
     sim.restore(std::move(s));
     const Trace partial = read_trace(out);
     auto it = partial.number_attributes.find("steps");
     if (it == partial.number_attributes.end() || static_cast<long>(it->second) != saved_steps)
-      throw InputError(out.string() + ": the partial trace does not belong to the checkpoint " + checkpoint.string() +
-                       " (different step count); start without --resume");
-    for (std::size_t k = 0; k < cols.names.size(); ++k) cols.values[k] = partial.column(cols.names[k]);
+      throw InputError(out.string() + ": the partial trace does not belong to the checkpoint " +
+                       checkpoint.string() + " (different step count); start without --resume");
+    for (std::size_t k = 0; k < cols.names.size(); ++k)
+      cols.values[k] = partial.column(cols.names[k]);
+    if (auto w = partial.number_attributes.find("wall_seconds"); w != partial.number_attributes.end())
+      wall_before = w->second;
   } else {
     Simulation::State s = std::move(bed);
     s.wall_history.resize(1 + DosatorTube::slot_count, std::vector<ContactHistory>(s.particles.size()));
@@ -213,23 +242,26 @@ DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed_path,
                         (z - c.gap) / (bed_height - c.gap), // Eq. 24
                         mass,
                         mass / (chamber_volume * density), // Eq. 25
-                        piston.z / area,                   // axial force of the particles on the piston / area
+                        piston.z / area, // axial force of the particles on the piston / area
                         piston.z,
                         sim.wall_slot_force(1, DosatorTube::inner_wall).z,
                         sim.wall_slot_force(1, DosatorTube::outer_wall).z,
                         sim.wall_slot_force(1, DosatorTube::rim).z,
-                        sim.wall_slot_force(1, DosatorTube::inner_edge).z + sim.wall_slot_force(1, DosatorTube::outer_edge).z,
+                        sim.wall_slot_force(1, DosatorTube::inner_edge).z +
+                            sim.wall_slot_force(1, DosatorTube::outer_edge).z,
                         total.z,
                         std::hypot(total.x, total.y),
                         sim.wall_force(0).z,
                         in_chamber,
                         static_cast<double>(sim.contact_count()),
                         sim.kinetic_energy()};
-    for (std::size_t k = 0; k < cols.names.size(); ++k) cols.values[k].push_back(v[k]);
+    for (std::size_t k = 0; k < cols.names.size(); ++k)
+      cols.values[k].push_back(v[k]);
   };
   auto make_trace = [&] {
     Trace t;
-    for (std::size_t k = 0; k < cols.names.size(); ++k) t.add(cols.names[k], cols.values[k], cols.units[k]);
+    for (std::size_t k = 0; k < cols.names.size(); ++k)
+      t.add(cols.names[k], cols.values[k], cols.units[k]);
     t.text_attributes["config"] = c.toml_text;
     t.text_attributes["program_version"] = version;
     t.text_attributes["bed"] = std::filesystem::absolute(bed_path).string();
@@ -252,6 +284,11 @@ DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed_path,
     t.number_attributes["box_x"] = box_x;
     t.number_attributes["box_y"] = box_y;
     t.number_attributes["steps"] = static_cast<double>(sim.step_count());
+    // Cost of the run so far, over all resumed segments (not compared by the regression gate).
+    t.number_attributes["wall_seconds"] =
+        wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    t.number_attributes["threads"] = static_cast<double>(omp_get_max_threads());
+    t.text_attributes["machine"] = machine_description();
     return t;
   };
   auto save_checkpoint = [&] {
@@ -260,8 +297,9 @@ DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed_path,
     write_trace(out, make_trace()); // a valid partial trace
   };
 
-  const std::filesystem::path snapshots =
-      c.snapshot_dir.empty() ? std::filesystem::path(out.string() + ".snapshots") : std::filesystem::path(c.snapshot_dir);
+  const std::filesystem::path snapshots = c.snapshot_dir.empty()
+                                              ? std::filesystem::path(out.string() + ".snapshots")
+                                              : std::filesystem::path(c.snapshot_dir);
   std::unique_ptr<PvdCollection> pvd;
   auto snapshot = [&] {
     if (!pvd) {
@@ -310,9 +348,16 @@ DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed_path,
     }
     const double since = std::chrono::duration<double>(now - last_progress).count();
     if (options.progress && (since > options.progress_seconds || k == total_steps)) {
-      rate = static_cast<double>(sim.particles().size()) * static_cast<double>(k - progress_steps) / std::max(since, 1e-9);
-      DoseProgress pr{sim.time(), end_time, tube->lower_edge(), cols.values[3].back(), rate,
-                      rate > 0 ? static_cast<double>(total_steps - k) * static_cast<double>(sim.particles().size()) / rate : 0};
+      rate = static_cast<double>(sim.particles().size()) * static_cast<double>(k - progress_steps) /
+             std::max(since, 1e-9);
+      DoseProgress pr{sim.time(),
+                      end_time,
+                      tube->lower_edge(),
+                      cols.values[3].back(),
+                      rate,
+                      rate > 0 ? static_cast<double>(total_steps - k) *
+                                     static_cast<double>(sim.particles().size()) / rate
+                               : 0};
       options.progress(pr);
       last_progress = now;
       progress_steps = k;

@@ -752,11 +752,21 @@ int write_full_report(const Suite& suite, const ValidateOptions& o, const fs::pa
       plots.push_back(trace);
       by_model[e.model].push_back(trace);
       if (std::find(beds_used.begin(), beds_used.end(), e.bed) == beds_used.end()) beds_used.push_back(e.bed);
-      const double steps = tr.number_attributes.count("steps") ? tr.number_attributes.at("steps") : 0;
-      const double particles =
-          tr.number_attributes.count("particles") ? tr.number_attributes.at("particles") : 0;
-      traces_md << strprintf("| %s | %.0f | %.0f | %.4f |\n", e.name.c_str(), particles, steps,
-                             m.back() * 1e6);
+      auto number = [&](const char* key) {
+        const auto it = tr.number_attributes.find(key);
+        return it == tr.number_attributes.end() ? std::nan("") : it->second;
+      };
+      auto text = [&](const char* key) {
+        const auto it = tr.text_attributes.find(key);
+        return it == tr.text_attributes.end() ? std::string("-") : it->second;
+      };
+      const double wall = number("wall_seconds");
+      traces_md << strprintf("| %s | %.0f | %.0f | %g | %.4f | %s | %s | %s | %s |\n", e.name.c_str(),
+                             number("particles"), number("steps"), number("dt"), m.back() * 1e6,
+                             std::isnan(wall) ? "-" : strprintf("%.1f", wall / 60).c_str(),
+                             std::isnan(number("threads")) ? "-"
+                                                           : strprintf("%.0f", number("threads")).c_str(),
+                             text("machine").c_str(), text("program_version").c_str());
     }
     if (!plots.empty()) per_run_plots.emplace_back(strprintf("run%02d", t.run), plots);
     rows.push_back(row);
@@ -801,9 +811,11 @@ int write_full_report(const Suite& suite, const ValidateOptions& o, const fs::pa
         << table << "\n## Beds\n\n"
         << bed_table(suite, beds_used, work / "beds")
         << "\nThesis (3.2.3): Luding 819.1 kg/m^3 at v_set = 0.8 m/s, "
-        << "Hertz 807.6 kg/m^3 at v_set = 0.6 m/s.\n\n## Traces\n\n| run | particles | steps | final mass "
-           "[mg] |\n"
-        << "|---|---:|---:|---:|\n"
+        << "Hertz 807.6 kg/m^3 at v_set = 0.6 m/s.\n\n## Traces\n\nCost per run: wall time over all "
+           "resumed segments (- where the trace does not record it), OpenMP threads, machine, program.\n\n"
+           "| run | particles | steps | dt [s] | final mass [mg] | wall [min] | threads | machine | version "
+           "|\n"
+        << "|---|---:|---:|---:|---:|---:|---:|---|---|\n"
         << traces_md.str() << "\n## Plots\n\nrho_rel and piston pressure over z_rel "
         << "(dipping solid, withdrawal dashed) and the chamber mass over time.\n\n"
         << plots_md.str() << "\n";
