@@ -69,6 +69,15 @@ ConfigReader::ConfigReader(const std::filesystem::path& file, const std::vector<
     msg << source_ << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
     throw InputError(msg.str());
   }
+  apply_overrides(overrides);
+}
+
+ConfigReader::ConfigReader(toml::table table, std::string source, const std::vector<std::string>& overrides)
+    : table_(std::move(table)), source_(std::move(source)) {
+  apply_overrides(overrides);
+}
+
+void ConfigReader::apply_overrides(const std::vector<std::string>& overrides) {
   for (const std::string& o : overrides) {
     const std::size_t eq = o.find('=');
     if (eq == std::string::npos || eq == 0)
@@ -92,9 +101,6 @@ ConfigReader::ConfigReader(const std::filesystem::path& file, const std::vector<
     }
   }
 }
-
-ConfigReader::ConfigReader(toml::table table, std::string source)
-    : table_(std::move(table)), source_(std::move(source)) {}
 
 const toml::node* ConfigReader::lookup(std::string_view key) {
   used_.insert(std::string(key));

@@ -220,6 +220,7 @@ void Simulation::pair_forces(const std::vector<typename Law::Parameters>& table,
     }
   }
   contact_count_ = touching;
+  pair_contact_count_ = touching;
 }
 
 template <class Law>

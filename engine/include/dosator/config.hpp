@@ -17,7 +17,8 @@ class ConfigReader {
 public:
   // Parses `file` (InputError on a syntax error, with line and column) and applies "key=value" overrides.
   ConfigReader(const std::filesystem::path& file, const std::vector<std::string>& overrides);
-  ConfigReader(toml::table table, std::string source);
+  // A table built in code (e.g. the defaults of a subcommand without a configuration file) with overrides.
+  ConfigReader(toml::table table, std::string source, const std::vector<std::string>& overrides = {});
 
   double number(std::string_view key, double fallback);
   long integer(std::string_view key, long fallback);
@@ -38,6 +39,7 @@ public:
   std::string context(std::string_view table) const;
 
 private:
+  void apply_overrides(const std::vector<std::string>& overrides);
   const toml::node* lookup(std::string_view key);
   toml::table table_;
   std::string source_;

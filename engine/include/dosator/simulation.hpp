@@ -66,6 +66,7 @@ public:
   double time() const { return time_; }
   long step_count() const { return steps_; }
   std::size_t contact_count() const { return contact_count_; } // touching pairs + wall contacts
+  std::size_t pair_contact_count() const { return pair_contact_count_; } // touching pairs alone
   double kinetic_energy() const; // translational + rotational [J]
 
   // Pair history as seen from i (zero when not listed); see NeighbourList::find.
@@ -122,6 +123,7 @@ private:
   double time_ = 0.0;
   long steps_ = 0;
   std::size_t contact_count_ = 0;
+  std::size_t pair_contact_count_ = 0;
 };
 
 template <class Keep>
