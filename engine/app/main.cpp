@@ -5,6 +5,7 @@
 #include "dosator/dose.hpp"
 #include "dosator/error.hpp"
 #include "dosator/hdf5_io.hpp"
+#include "dosator/liggghts_io.hpp"
 #include "dosator/validation.hpp"
 #include "dosator/version.hpp"
 #ifdef DOSATOR_HAVE_VERIFY
@@ -19,6 +20,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <optional>
 #include <unistd.h>
 
 #ifndef DOSATOR_SCRIPT_DIR
@@ -130,6 +133,49 @@ int run_plot(const std::vector<std::string>& traces, const std::string& out) {
   return 0;
 }
 
+int run_import_liggghts(const std::string& data_file, const std::string& out,
+                        const std::optional<double>& density, const std::optional<double>& bed_height,
+                        bool quiet) {
+  const dosator::LiggghtsData d = dosator::read_liggghts_data(data_file);
+  dosator::ImportOptions o;
+  o.density = density;
+  o.bed_height = bed_height;
+  o.source = data_file;
+  const dosator::ImportedBed b = dosator::liggghts_to_bed(d, o);
+  dosator::write_state(out, b.state, b.text_attributes, b.number_attributes);
+  if (!quiet) {
+    for (const std::string& n : b.notes)
+      std::cerr << "dosator import-liggghts: note: " << n << "\n";
+    std::printf("import-liggghts: %zu particles, box %.6g x %.6g m, density %.6g kg/m^3, bed height %.6g m\n",
+                b.state.particles.size(), b.number_attributes.at("box_x"), b.number_attributes.at("box_y"),
+                b.number_attributes.at("density"), b.number_attributes.at("bed_height"));
+    std::printf("bed: %s\n", out.c_str());
+  }
+  return 0;
+}
+
+int run_export_liggghts(const std::string& bed, const std::string& out, bool quiet) {
+  std::map<std::string, double> numbers;
+  const dosator::Simulation::State s = dosator::read_state(bed, nullptr, &numbers);
+  auto number = [&](const char* name) {
+    auto it = numbers.find(name);
+    if (it == numbers.end())
+      throw dosator::InputError(bed + ": not a dosator bed (attribute '" + std::string(name) +
+                                "' is missing)");
+    return it->second;
+  };
+  const std::string title = "LIGGGHTS data file (atom_style granular, SI) written by dosator " +
+                            std::string(dosator::version) + " from " +
+                            std::filesystem::path(bed).filename().string();
+  const dosator::LiggghtsData d =
+      dosator::bed_to_liggghts(s, number("box_x"), number("box_y"), number("density"), title);
+  dosator::write_liggghts_data(out, d);
+  if (!quiet)
+    std::printf("export-liggghts: %zu atoms, box %.17g x %.17g x %.17g m, neighbour skin %.17g m\ndata: %s\n",
+                d.atoms.size(), d.hi.x, d.hi.y, d.hi.z, s.list.skin, out.c_str());
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) try {
@@ -178,6 +224,24 @@ int main(int argc, char** argv) try {
   plot->add_option("TRACE", traces, "trace files (HDF5)")->required();
   plot->add_option("--out", out, "PNG to write")->required();
 
+  std::optional<double> import_density, import_height;
+  CLI::App* import_liggghts = app.add_subcommand(
+      "import-liggghts",
+      "Make a bed file from a LIGGGHTS data file (atom_style granular; docs/bed-and-dose.md)");
+  import_liggghts->add_option("DATA", input, "LIGGGHTS data file")->required();
+  import_liggghts->add_option("--out", out, "bed file (HDF5)")->required();
+  import_liggghts->add_option("--density", import_density,
+                              "particle density for every atom [kg/m^3] (default: the file's)");
+  import_liggghts->add_option("--bed-height", import_height,
+                              "bed height h [m] (default: the highest particle centre)");
+  import_liggghts->add_flag("--quiet", quiet, "print nothing on success");
+
+  CLI::App* export_liggghts = app.add_subcommand(
+      "export-liggghts", "Write a bed as a LIGGGHTS data file (atom_style granular, with Velocities)");
+  export_liggghts->add_option("BED", input, "bed file (HDF5)")->required();
+  export_liggghts->add_option("--out", out, "LIGGGHTS data file")->required();
+  export_liggghts->add_flag("--quiet", quiet, "print nothing on success");
+
   dosator::validation::ValidateOptions vo;
   vo.validation_dir = DOSATOR_VALIDATION_DIR;
   std::string v_runs, v_manifest, v_dir, v_work, v_report;
@@ -221,6 +285,8 @@ int main(int argc, char** argv) try {
     if (*dose) return run_dose(input, sets, bed, out, resume, threads, force_dt, quiet);
     if (*exportcmd) return run_export(input, out);
     if (*plot) return run_plot(traces, out);
+    if (*import_liggghts) return run_import_liggghts(input, out, import_density, import_height, quiet);
+    if (*export_liggghts) return run_export_liggghts(input, out, quiet);
     if (*validate) {
       if (vo.suite.empty() && v_manifest.empty()) throw dosator::InputError("validate: give --suite NAME or --manifest FILE");
       if (!v_runs.empty()) vo.runs = dosator::validation::parse_run_list(v_runs);

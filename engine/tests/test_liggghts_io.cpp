@@ -1,0 +1,308 @@
+#include "dosator/bed.hpp"
+#include "dosator/error.hpp"
+#include "dosator/hdf5_io.hpp"
+#include "dosator/liggghts_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using namespace dosator;
+
+namespace {
+
+class LiggghtsIo : public ::testing::Test {
+protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir = fs::temp_directory_path() /
+          ("dosator_lig_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  fs::path dir;
+};
+
+void spit(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << text;
+}
+
+bool no_temp_files(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) return false;
+  return true;
+}
+
+// A small bed: a jittered lattice of 100-220 um spheres in a 1.5 x 1.5 mm periodic box, some touching each
+// other and the floor, with velocities and spins that do not round-trip through short decimals.
+Simulation small_bed() {
+  Material m;
+  SimulationSettings s;
+  Simulation sim = make_bed_simulation(ContactModelKind::luding, m, m, 1.5e-3, 1.5e-3, s);
+  std::uint64_t state = 12345;
+  auto uniform = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  const double pitch = 0.19e-3;
+  for (int ix = 0; ix < 7; ++ix)
+    for (int iy = 0; iy < 7; ++iy)
+      for (int iz = 0; iz < 3; ++iz) {
+        const double r = 0.5 * (100e-6 + 120e-6 * uniform());
+        const Vec3 x{(ix + 0.5) * pitch * 1.1 + 10e-6 * uniform(),
+                     (iy + 0.5) * pitch * 1.1 + 10e-6 * uniform(), r * 0.995 + iz * pitch};
+        sim.particles().add(x, r, m.density, 0, {uniform() - 0.5, uniform() - 0.5, -uniform()},
+                            {1e3 * uniform(), -1e3 * uniform(), 1e2 * uniform()});
+      }
+  sim.prepare();
+  return sim;
+}
+
+std::string thrown(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
+}
+
+const char* const good_header = "LIGGGHTS data file\n"
+                                "\n"
+                                "2 atoms\n"
+                                "1 atom types\n"
+                                "0 1.5e-3 xlo xhi\n"
+                                "0 1.5e-3 ylo yhi\n"
+                                "0 2e-3 zlo zhi\n"
+                                "\n";
+
+} // namespace
+
+TEST_F(LiggghtsIo, RoundTripIsExact) {
+  const Simulation sim = small_bed();
+  const Simulation::State s = sim.state();
+  const LiggghtsData d = bed_to_liggghts(s, 1.5e-3, 1.5e-3, 1539.0, "round trip");
+  const fs::path data = dir / "bed.data";
+  write_liggghts_data(data, d);
+  EXPECT_TRUE(no_temp_files(dir));
+  const LiggghtsData back = read_liggghts_data(data);
+  EXPECT_EQ(back.title, "round trip");
+  EXPECT_TRUE(back.has_velocities);
+  ASSERT_EQ(back.atoms.size(), d.atoms.size());
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_EQ(back.lo[a], d.lo[a]);
+    EXPECT_EQ(back.hi[a], d.hi[a]);
+  }
+  for (std::size_t k = 0; k < d.atoms.size(); ++k) {
+    EXPECT_EQ(back.atoms[k].id, d.atoms[k].id);
+    EXPECT_EQ(back.atoms[k].diameter, d.atoms[k].diameter);
+    EXPECT_EQ(back.atoms[k].density, d.atoms[k].density);
+    EXPECT_TRUE(back.atoms[k].position == d.atoms[k].position);
+    EXPECT_TRUE(back.atoms[k].velocity == d.atoms[k].velocity);
+    EXPECT_TRUE(back.atoms[k].angular_velocity == d.atoms[k].angular_velocity);
+  }
+
+  // Data file -> bed: the same particles (by id), bit for bit, and a bed file the rest of the program reads.
+  ImportOptions o;
+  o.source = data.string();
+  const ImportedBed b = liggghts_to_bed(back, o);
+  const fs::path h5 = dir / "bed.h5";
+  write_state(h5, b.state, b.text_attributes, b.number_attributes);
+  std::map<std::string, double> numbers;
+  const Simulation::State r = read_state(h5, nullptr, &numbers);
+  EXPECT_EQ(numbers.at("box_x"), 1.5e-3);
+  EXPECT_EQ(numbers.at("box_y"), 1.5e-3);
+  EXPECT_EQ(numbers.at("density"), 1539.0);
+  EXPECT_GT(numbers.at("bed_height"), 0.0);
+  ASSERT_EQ(r.particles.size(), s.particles.size());
+  EXPECT_EQ(r.wall_history.size(), 1U);
+  std::map<std::uint64_t, std::size_t> by_id;
+  for (std::size_t i = 0; i < s.particles.size(); ++i)
+    by_id[s.particles.id[i]] = i;
+  for (std::size_t k = 0; k < r.particles.size(); ++k) {
+    const std::size_t i = by_id.at(r.particles.id[k]);
+    EXPECT_TRUE(r.particles.position[k] == s.particles.position[i]) << "id " << r.particles.id[k];
+    EXPECT_EQ(r.particles.radius[k], s.particles.radius[i]);
+    EXPECT_EQ(r.particles.mass[k], s.particles.mass[i]);
+    EXPECT_TRUE(r.particles.velocity[k] == s.particles.velocity[i]);
+    EXPECT_TRUE(r.particles.angular_velocity[k] == s.particles.angular_velocity[i]);
+  }
+  EXPECT_EQ(r.particles.next_id, s.particles.next_id);
+
+  // And back out again: the same data file.
+  const LiggghtsData again = bed_to_liggghts(r, 1.5e-3, 1.5e-3, 1539.0, "round trip");
+  const fs::path data2 = dir / "bed2.data";
+  write_liggghts_data(data2, again);
+  std::ifstream a(data), c(data2);
+  std::stringstream sa, sc;
+  sa << a.rdbuf();
+  sc << c.rdbuf();
+  EXPECT_EQ(sa.str(), sc.str());
+}
+
+TEST_F(LiggghtsIo, ReadsCommentsImageFlagsAndNoVelocities) {
+  const fs::path p = dir / "a.data";
+  spit(p, "title line: 5 atoms (ignored)\n"
+          "# a comment\n"
+          "2 atoms   # two\n"
+          "0 bonds\n"
+          "3 atom types\n"
+          "-1e-3 0.5e-3 xlo xhi\n"
+          "0 1.5e-3 ylo yhi\n"
+          "0 2e-3 zlo zhi\n"
+          "\n"
+          "Atoms # granular\n"
+          "\n"
+          "7 2 2e-4 1539 -0.5e-3 0.1e-3 0.1e-3 0 0 0\n"
+          "\t3 1 1.6e-4 1539 +0.4e-3 0.7e-3 1e-3 -1 2 0  \r\n");
+  const LiggghtsData d = read_liggghts_data(p);
+  ASSERT_EQ(d.atoms.size(), 2U);
+  EXPECT_EQ(d.atom_types, 3);
+  EXPECT_FALSE(d.has_velocities);
+  EXPECT_EQ(d.atoms[0].id, 7);
+  EXPECT_EQ(d.atoms[0].type, 2);
+  EXPECT_EQ(d.atoms[1].position.x, 0.4e-3);
+  EXPECT_EQ(d.atoms[1].line, 13);
+  // The box is shifted to start at 0; positions wrap into it.
+  ImportOptions o;
+  o.source = p.string();
+  o.bed_height = 1.2e-3;
+  const ImportedBed b = liggghts_to_bed(d, o);
+  EXPECT_EQ(b.number_attributes.at("box_x"), 1.5e-3);
+  EXPECT_EQ(b.number_attributes.at("bed_height"), 1.2e-3);
+  EXPECT_FALSE(b.notes.empty()); // several types, no velocities
+  for (std::size_t i = 0; i < b.state.particles.size(); ++i) {
+    EXPECT_GE(b.state.particles.position[i].x, 0.0);
+    EXPECT_LT(b.state.particles.position[i].x, 1.5e-3);
+    if (b.state.particles.id[i] == 6) {
+      EXPECT_NEAR(b.state.particles.position[i].x, 0.5e-3, 1e-15);
+    }
+  }
+}
+
+TEST_F(LiggghtsIo, MalformedInputNamesFileAndLine) {
+  struct Case {
+    std::string text, expected;
+  };
+  const std::string h = good_header;
+  const std::string atoms = "Atoms\n\n1 1 2e-4 1539 1e-4 1e-4 1e-4\n2 1 2e-4 1539 5e-4 5e-4 1e-4\n";
+  const std::vector<Case> cases = {
+      {"", "the file is empty"},
+      {"title\n\n", "no 'N atoms' header line"},
+      {"title\n2 atoms\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n", "no Atoms section"},
+      {"title\nfive atoms\n", ":2: the atom count 'five' is not an integer"},
+      {"title\n0 atoms\n", ":2: the atom count must be at least 1"},
+      {"title\n2 atoms\n1 0 xlo xhi\n", ":3: xhi must be greater than xlo"},
+      {"title\n2 atoms\n0 1 0 0 0 0 xy xz yz\n", "unrecognised header line"},
+      {"title\n2 atoms\n0 1 0 xy xz yz\n", ":3: triclinic boxes"},
+      {"title\n2 atoms\n4 bonds\n", ":3: 'bonds' are not supported"},
+      {"title\n2 atoms\nhello world\n", ":3: unrecognised header line 'hello world'"},
+      {"title\n2 atoms\n0 1 xlo xhi\n0 1 ylo yhi\nAtoms\n", ":5: the header has no 'zlo zhi' line"},
+      {h + "Masses\n\n1 1.0\n", ":9: section 'Masses' is not supported"},
+      {h + "Velocities\n\n1 0 0 0 0 0 0\n", ":9: the Velocities section must come after the Atoms section"},
+      {h + "Atoms\n\n1 1 2e-4 1539 1e-4 1e-4 1e-4\n", ":9: Atoms section has 1 of 2 lines (the file ends)"},
+      {h + "Atoms\n\n1 1 2e-4 1539 1e-4 1e-4 1e-4\nVelocities\n",
+       ":12: Atoms section ends after 1 of 2 lines"},
+      {h + "Atoms\n\n1 1 2e-4 1539 1e-4 1e-4\n", ":11: Atoms: expected 7 values"},
+      {h + "Atoms\n\n1 1 abc 1539 1e-4 1e-4 1e-4\n", ":11: diameter 'abc' is not a number"},
+      {h + "Atoms\n\n1 1 -2e-4 1539 1e-4 1e-4 1e-4\n", ":11: diameter -2e-4 must be positive"},
+      {h + "Atoms\n\n1 1 2e-4 0 1e-4 1e-4 1e-4\n", ":11: density 0 must be positive"},
+      {h + "Atoms\n\n1 1 2e-4 1539 nan 1e-4 1e-4\n", ":11: x 'nan' is not finite"},
+      {h + "Atoms\n\n1 1 2e-4 1539 1e-4 1e-4 1e-4x\n", ":11: z '1e-4x' is not a number"},
+      {h + "Atoms\n\n1.5 1 2e-4 1539 1e-4 1e-4 1e-4\n", ":11: atom id '1.5' is not an integer"},
+      {h + "Atoms\n\n0 1 2e-4 1539 1e-4 1e-4 1e-4\n", ":11: atom id 0 must be positive"},
+      {h + "Atoms\n\n1 2 2e-4 1539 1e-4 1e-4 1e-4\n", ":11: atom type 2 is outside 1 .. 1"},
+      {h + "Atoms\n\n1 1 2e-4 1539 1e-4 1e-4 1e-4 0 0\n", ":11: Atoms: expected 7 values"},
+      {h + "Atoms\n\n1 1 2e-4 1539 1e-4 1e-4 1e-4 0 0 z\n", ":11: image flag 'z' is not an integer"},
+      {h + "Atoms\n\n1 1 2e-4 1539 1e-4 1e-4 1e-4\n1 1 2e-4 1539 5e-4 5e-4 1e-4\n",
+       ":12: atom id 1 appears twice (first on line 11)"},
+      {h + atoms + "Atoms\n", ":13: a second Atoms section"},
+      {h + atoms + "\n1 2 3\n", ":14: expected a section name"},
+      {h + atoms + "Velocities\n\n1 0 0 0 0 0 0\n3 0 0 0 0 0 0\n",
+       ":16: atom id 3 is not in the Atoms section"},
+      {h + atoms + "Velocities\n\n1 0 0 0 0 0 0\n1 0 0 0 0 0 0\n",
+       ":16: atom id 1 has a second velocity (first on line 15)"},
+      {h + atoms + "Velocities\n\n1 0 0 0 0 0\n", ":15: Velocities: expected 7 values"},
+      {h + atoms + "Velocities\n\n1 0 0 0 0 0 inf\n", ":15: wz 'inf' is not finite"},
+  };
+  const fs::path p = dir / "bad.data";
+  for (const Case& c : cases) {
+    spit(p, c.text);
+    const std::string msg = thrown([&] { (void)read_liggghts_data(p); });
+    EXPECT_NE(msg.find(p.string()), std::string::npos) << "names the file: " << msg;
+    EXPECT_NE(msg.find(c.expected), std::string::npos) << "expected '" << c.expected << "' in: " << msg;
+  }
+  EXPECT_NE(thrown([&] { (void)read_liggghts_data(dir / "missing.data"); }).find("cannot open"),
+            std::string::npos);
+}
+
+TEST_F(LiggghtsIo, ImportRefusesWhatABedCannotHold) {
+  const fs::path p = dir / "b.data";
+  const std::string h = good_header;
+  ImportOptions o;
+  o.source = p.string();
+  // Mixed densities: refused, with the way out; accepted with one density for all.
+  spit(p, h + "Atoms\n\n1 1 2e-4 1539 1e-4 1e-4 1e-4\n2 1 2e-4 1600 5e-4 5e-4 1e-4\n");
+  const LiggghtsData mixed = read_liggghts_data(p);
+  const std::string msg = thrown([&] { (void)liggghts_to_bed(mixed, o); });
+  EXPECT_NE(msg.find(":12: atom 2 has density 1600"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("--density"), std::string::npos) << msg;
+  ImportOptions with_density = o;
+  with_density.density = 1500.0;
+  const ImportedBed b = liggghts_to_bed(mixed, with_density);
+  EXPECT_EQ(b.number_attributes.at("density"), 1500.0);
+  EXPECT_DOUBLE_EQ(b.state.particles.mass[0], 1500.0 * 4.0 / 3.0 * std::numbers::pi * 1e-12);
+  with_density.density = -1.0;
+  EXPECT_NE(thrown([&] { (void)liggghts_to_bed(mixed, with_density); }).find("--density"), std::string::npos);
+  // A centre at or below the floor.
+  spit(p, h + "Atoms\n\n1 1 2e-4 1539 1e-4 1e-4 1e-4\n2 1 2e-4 1539 5e-4 5e-4 -1e-5\n");
+  EXPECT_NE(thrown([&] {
+              (void)liggghts_to_bed(read_liggghts_data(p), o);
+            }).find(":12: atom 2 has its centre at z"),
+            std::string::npos);
+  // A box too small for the periodic neighbour search: the engine's message, prefixed with the file.
+  spit(p,
+       "t\n2 atoms\n0 4e-4 xlo xhi\n0 1.5e-3 ylo yhi\n0 2e-3 zlo zhi\nAtoms\n\n1 1 2e-4 1539 1e-4 1e-4 1e-4\n"
+       "2 1 2e-4 1539 3e-4 5e-4 1e-4\n");
+  const std::string small = thrown([&] { (void)liggghts_to_bed(read_liggghts_data(p), o); });
+  EXPECT_EQ(small.rfind(p.string() + ": box: periodic axis x", 0), 0U) << small;
+  // Beds with what a data file cannot say.
+  Simulation sim = small_bed();
+  Simulation::State s = sim.state();
+  s.particles.material[3] = 1;
+  EXPECT_NE(thrown([&] { (void)bed_to_liggghts(s, 1.5e-3, 1.5e-3, 1539, "t"); }).find("has material 1"),
+            std::string::npos);
+  s.particles.material[3] = 0;
+  s.particles.inverse_mass[5] = 0;
+  EXPECT_NE(thrown([&] { (void)bed_to_liggghts(s, 1.5e-3, 1.5e-3, 1539, "t"); }).find("fixed in space"),
+            std::string::npos);
+}
+
+TEST_F(LiggghtsIo, ExportWrapsPositionsIntoTheBox) {
+  Simulation sim = small_bed();
+  Simulation::State s = sim.state();
+  s.particles.position[0].x = -1e-5;
+  s.particles.position[1].y = 1.5e-3 + 2e-5;
+  const LiggghtsData d = bed_to_liggghts(s, 1.5e-3, 1.5e-3, 1539, "t");
+  for (const LiggghtsAtom& a : d.atoms) {
+    EXPECT_GE(a.position.x, 0.0);
+    EXPECT_LT(a.position.x, 1.5e-3);
+    EXPECT_GE(a.position.y, 0.0);
+    EXPECT_LT(a.position.y, 1.5e-3);
+    EXPECT_GT(d.hi.z, a.position.z + 0.5 * a.diameter);
+  }
+  EXPECT_EQ(d.lo.z, 0.0);
+}
