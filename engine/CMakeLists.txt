@@ -27,6 +27,7 @@ add_library(dosator_engine STATIC
   src/dosator_tube.cpp
   src/validation.cpp
   src/liggghts_io.cpp
+  src/bed_step.cpp
 )
 target_include_directories(dosator_engine PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(dosator_engine SYSTEM PUBLIC ${CLI11_INCLUDE_DIR})

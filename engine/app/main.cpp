@@ -1,6 +1,7 @@
 // dosator: command-line front end. Exit codes: 0 success, 2 bad input (message on stderr), 1 other failure,
 // 130 interrupted by SIGINT/SIGTERM (a checkpoint and a valid partial trace were written).
 #include "dosator/bed.hpp"
+#include "dosator/bed_step.hpp"
 #include "dosator/contact_runner.hpp"
 #include "dosator/dose.hpp"
 #include "dosator/error.hpp"
@@ -176,6 +177,30 @@ int run_export_liggghts(const std::string& bed, const std::string& out, bool qui
   return 0;
 }
 
+int run_step(const std::string& bed, const std::string& model, long steps, double dt, int threads,
+             const std::vector<std::string>& sets, const std::string& out, bool force_dt) {
+  dosator::StepConfig c = dosator::load_step_config(
+      model == "hertz" ? dosator::ContactModelKind::hertz : dosator::ContactModelKind::luding, sets);
+  c.steps = steps;
+  c.dt = dt;
+  c.threads = threads;
+  c.force_dt = force_dt;
+  const dosator::StepResult r = dosator::step_bed(c, bed, out);
+  if (!r.bed_model.empty() && r.bed_model != model)
+    std::fprintf(stderr, "dosator step: warning: the bed was settled with the %s model, this run uses %s\n",
+                 r.bed_model.c_str(), model.c_str());
+  std::printf("step: %zu particles, model %s, dt %.6g s, %ld steps, %d threads, neighbour skin %.6g m\n",
+              r.particles, model.c_str(), dt, steps, r.threads, r.skin);
+  std::printf("contacts before: %zu particle-particle, %zu particle-wall\n", r.before.particle_particle,
+              r.before.particle_wall);
+  std::printf("contacts after:  %zu particle-particle, %zu particle-wall\n", r.after.particle_particle,
+              r.after.particle_wall);
+  if (!out.empty()) std::printf("bed: %s\n", out.c_str());
+  std::printf("stepping time: %.6g s\n", r.seconds);
+  std::printf("particle-steps/s: %.6g\n", r.particle_steps_per_second);
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) try {
@@ -242,6 +267,24 @@ int main(int argc, char** argv) try {
   export_liggghts->add_option("--out", out, "LIGGGHTS data file")->required();
   export_liggghts->add_flag("--quiet", quiet, "print nothing on success");
 
+  std::string step_model;
+  long step_steps = 0;
+  double step_dt = 1e-7;
+  CLI::App* stepcmd = app.add_subcommand(
+      "step", "Advance a bed (gravity, floor, periodic x and y), count contacts and time the stepping");
+  stepcmd->add_option("BED", input, "bed file (HDF5)")->required();
+  stepcmd
+      ->add_option("--model", step_model,
+                   "contact model; the thesis parameters (Table 2 / Table 3) by default")
+      ->required()
+      ->check(CLI::IsMember({"luding", "hertz"}));
+  stepcmd->add_option("--steps", step_steps, "steps to run")->required()->check(CLI::NonNegativeNumber);
+  stepcmd->add_option("--dt", step_dt, "time step [s] (default 1e-7)");
+  stepcmd->add_option("--threads", threads, "OpenMP threads (results do not depend on it)");
+  stepcmd->add_option("--set", sets, "override a parameter, e.g. --set luding.mu_d=0.24 (repeatable)");
+  stepcmd->add_option("--out", out, "write the advanced bed here (HDF5)");
+  stepcmd->add_flag("--force-dt", force_dt, "run even if dt is unsafe");
+
   dosator::validation::ValidateOptions vo;
   vo.validation_dir = DOSATOR_VALIDATION_DIR;
   std::string v_runs, v_manifest, v_dir, v_work, v_report;
@@ -287,6 +330,7 @@ int main(int argc, char** argv) try {
     if (*plot) return run_plot(traces, out);
     if (*import_liggghts) return run_import_liggghts(input, out, import_density, import_height, quiet);
     if (*export_liggghts) return run_export_liggghts(input, out, quiet);
+    if (*stepcmd) return run_step(input, step_model, step_steps, step_dt, threads, sets, out, force_dt);
     if (*validate) {
       if (vo.suite.empty() && v_manifest.empty()) throw dosator::InputError("validate: give --suite NAME or --manifest FILE");
       if (!v_runs.empty()) vo.runs = dosator::validation::parse_run_list(v_runs);
