@@ -109,7 +109,7 @@ private:
   void roots(double t, const double* y, double* g);
   void rhs_with(const double* y, const Discrete& s, double* yd) const;
   TangentialState choose_tangential(const double* y, Discrete& s) const;
-  LudingBranch initial_branch(const Kin& k, Discrete& s) const;
+  LudingBranch initial_branch(const double* y, const Kin& k, Discrete& s) const;
   double luding_f(double delta, const Discrete& s) const;
   double luding_fprime(const Discrete& s) const;
   double delta_max_from_cohesive(double delta) const;
@@ -381,11 +381,27 @@ TangentialState Solver::choose_tangential(const double* y, Discrete& s) const {
   return s.tang;
 }
 
-LudingBranch Solver::initial_branch(const Kin& k, Discrete& s) const {
+// Branch at contact start or t = 0, where delta_max = delta (NOTES 3: the largest overlap so far).
+// Below delta_max the law is on the un/reloading line, so the branch is "unloading" as soon as the
+// overlap is about to decrease. At rest (v_n = 0, e.g. released from an initial overlap, or resting and
+// then loaded by a centripetal or tangential motion) the sign of d^2 delta/dt^2 = -dv_n/dt decides: the
+// loading branch would only leave k1 at the G_TURN root v_n = 0, which CVODE does not report at t0
+// (a root function that is zero at the initial time is not a crossing). Both lines give the same force at
+// delta = delta_max, so the choice only matters for what follows.
+LudingBranch Solver::initial_branch(const double* y, const Kin& k, Discrete& s) const {
   s.delta_max = std::max(k.delta, 0.0);
   if (!plastic_) return LudingBranch::loading;
   if (s.delta_max >= dstar_) return LudingBranch::plastic;
-  return k.vn > 0.0 && s.delta_max > 0.0 ? LudingBranch::unloading : LudingBranch::loading;
+  if (s.delta_max <= 0.0) return LudingBranch::loading;
+  if (k.vn != 0.0) return k.vn > 0.0 ? LudingBranch::unloading : LudingBranch::loading;
+  Discrete probe = s;
+  probe.contact = true;
+  probe.branch = LudingBranch::loading;
+  probe.tang = TangentialState::none; // the tangential force is normal to n: it does not enter dv_n/dt
+  const double fn = loads(y, k, probe).fn;
+  const double dvn = normal_accel(k, fn);
+  // At an exact equilibrium (resting on a wall) dv_n/dt is round-off: keep the loading branch there.
+  return dvn > 1e-10 * (std::abs(fn) / mi_ + std::abs(g_)) ? LudingBranch::unloading : LudingBranch::loading;
 }
 
 void Solver::push(Trace& tr, Event e, const double* y) {
@@ -409,7 +425,7 @@ void Solver::handle(double t, double* y, const int* found, Trace& tr) {
     if (!found[G_CONTACT]) return;
     st_.contact = true;
     y[S] = 0.0;
-    if (!hertz_) st_.branch = initial_branch(k, st_);
+    if (!hertz_) st_.branch = initial_branch(y, k, st_);
     choose_tangential(y, st_);
     ++sm.contacts;
     if (sm.first_contact_start < 0.0) {
@@ -576,7 +592,7 @@ Trace Solver::run() {
     const Kin k = kin(y);
     if (k.delta > 0.0 || (k.delta == 0.0 && k.vn < 0.0)) {
       st_.contact = true;
-      if (!hertz_) st_.branch = initial_branch(k, st_);
+      if (!hertz_) st_.branch = initial_branch(y, k, st_);
       choose_tangential(y, st_);
       tr.summary.contacts = 1;
       tr.summary.first_contact_start = 0.0;

@@ -206,6 +206,31 @@ TEST(SolveContact, LudingSticksOnK2Line) {
   EXPECT_EQ(count(tr, da::EventKind::contact_end), 0);
 }
 
+// Released at rest from an initial overlap delta0 (= delta_max, no damping, no cohesion): the overlap
+// decreases from t = 0, so the law of NOTES 3 puts the contact on the un/reloading line
+// f = k2 (delta - delta0) + k1 delta0, k2 = k1 + (k2max - k1) delta0/delta*_max (Eq. 18). That line
+// releases 1/2 k1^2 delta0^2 / k2 before f reaches 0 (then force-free, kc = 0), so the particle leaves
+// with v = k1 delta0 / sqrt(m k2); staying on the k1 line would give delta0 sqrt(k1/m), sqrt(k2/k1) = 1.76
+// times more (delta0 = 0.3 delta*_max). (The branch at t = 0 must not hang on v_n = 0: CVODE reports no root
+// at t0, so a loading branch chosen at rest would never see the overlap maximum.) 1e-8: smooth roots at rtol
+// 1e-10.
+TEST(SolveContact, LudingReleasedFromRestUnloadsOnK2Line) {
+  for (bool wall : {true, false}) {
+    ContactCase c = luding_case(wall ? PartnerKind::wall : PartnerKind::particle, 0.0, 0.5);
+    const double r_eff = da::effective_radius(c.radius, wall ? 0.0 : c.partner_radius);
+    const double ds = da::luding_plastic_limit_overlap(c.luding.k1, c.luding.k2max, c.luding.phi_f, r_eff);
+    const double d0 = 0.3 * ds;
+    c.vz = 0.0;
+    c.gap = -d0;
+    const double m = da::sphere_mass(c.density, c.radius);
+    const double k2 = c.luding.k1 + (c.luding.k2max - c.luding.k1) * d0 / ds;
+    const auto tr = da::solve_contact(c);
+    SCOPED_TRACE(wall ? "wall" : "fixed particle");
+    ASSERT_EQ(count(tr, da::EventKind::contact_end), 1);
+    EXPECT_NEAR(tr.summary.v_z_after / (c.luding.k1 * d0 / std::sqrt(m * k2)), 1.0, 1e-8);
+  }
+}
+
 // Sphere sliding on a rough wall until rolling sets in (Hertz, no damping so that the stick phase is a
 // pure spring): u = u0 - mu g t, omega = 5 mu g t/(2r), t_s = 2 u0/(7 mu g), u(t_s) = 5 u0/7, with
 // g -> F_C/m (F_C = m g - F_0 with cohesion). Stiff contact (Y = 1e9, R = 1 mm). The only departure from
