@@ -31,6 +31,10 @@ mutate damping_sign engine/include/dosator/contact/hertz.hpp \
 # (the Luding damping sign: second mutant of the same class)
 mutate damping_sign_luding engine/include/dosator/contact/luding.hpp \
   's/const double fn = f - gamma_n \* normal_velocity + p.f0;/const double fn = f + gamma_n * normal_velocity + p.f0;/' || rc=1
+# F_0 switched on one step late (history flag): an O(dt) error of the size of the crossing-phase noise, which
+# delta_max, F_max, t_c, the f_n trace and the raw e all pass; the phase-corrected restitution catches it.
+mutate cohesion_one_step_late engine/include/dosator/contact/hertz.hpp \
+  's|ContactHistory\& /\*history\*/|ContactHistory\& history|;s|const double f0 = -p.cohesion_coefficient \* r3;  |const double f0 = history.delta_max > 0.0 ? -p.cohesion_coefficient * r3 : 0.0; history.delta_max = k.overlap; |' || rc=1
 mutate no_tangential_torque engine/src/simulation.cpp \
   's/p.torque\[i\] -= p.radius\[i\] \* cross(wc.normal, c.tangential);/(void)0;/' || rc=1
 mutate wall_r_eff_half engine/src/simulation.cpp \

@@ -88,6 +88,44 @@ double force_max(const Run& r) {
 }
 double restitution(const Run& r) { return v_n(r.c, after(r)) / -v_n(r.c, r.rows.front()); }
 
+// ---- force jumps at contact start/end (velocity Verlet = leapfrog v_{n+1/2} = v_{n-1/2} + dt F(x_n)/m)
+// A force that jumps by F_J when the contact opens or closes at t* inside a step is integrated as if it
+// acted over the whole half-open kick interval [t_n - dt/2, t_n + dt/2) of the first (last) sample x_n in
+// contact. With the crossing phase phi = (t_n - t*)/dt at the start, phi' = (t* - t_n)/dt at the end
+// (both in [0, 1]), the engine's impulse exceeds the exact one by F_J dt (1/2 - phi) at the start and by
+// F_J dt (1/2 - phi') at the end: a first-order error whose coefficient changes sign with the phase,
+// which on the grid dt0/2^k moves like a doubling map. The phases are measured from the engine's own
+// rows: in free flight before contact delta_n(t_n) = v_in (t_n - t*), and the end extrapolates to
+// delta = 0 as contact_time() does.
+struct CrossingPhases {
+  double start = 0, end = 0, v_in = 0;
+};
+CrossingPhases crossing_phases(const Run& r) {
+  const Contact k = first_contact(r.rows);
+  if (k.first < 1 || !k.ended) throw std::runtime_error("engine: no complete contact after free flight");
+  const ContactTraceRow& before = r.rows[static_cast<std::size_t>(k.first - 1)];
+  const ContactTraceRow& s = r.rows[static_cast<std::size_t>(k.first)];
+  const ContactTraceRow& e = r.rows[static_cast<std::size_t>(k.last)];
+  CrossingPhases p;
+  p.v_in = -v_n(r.c, before);
+  p.start = s.delta_n / (p.v_in * r.c.dt);
+  p.end = e.delta_n / (std::max(v_n(r.c, e), 1e-300) * r.c.dt);
+  return p;
+}
+// Hertz cohesion, no damping: F_0 (attractive, |F_0| = Bo m_R g) switches on at the start and off at the
+// end. The in-contact force (Hertz spring + constant F_0) is conservative, so a change dv of the approach
+// speed leaves the contact as the same change of the exit speed (e = 1): the exit speed error is
+// |F_0|/m dt (phi_end - phi_start) (attraction adds approach speed at the start, removes exit speed at
+// the end). Hence the a priori bound |e - 1| <= |F_0| dt / (m v_in) (|phi_end - phi_start| < 1), and the
+// phase-corrected restitution below, whose remaining error is the smooth (reversible) part.
+double hertz_f0_over_m(const ContactCase& c) {
+  return std::fabs(a::hertz_cohesion_force(c.hertz.bond_number, c.density, r_eff(c))) / inertial_mass(c);
+}
+double restitution_f0_phase_corrected(const Run& r) {
+  const CrossingPhases p = crossing_phases(r);
+  return restitution(r) - hertz_f0_over_m(r.c) * r.c.dt * (p.end - p.start) / p.v_in;
+}
+
 // max over the common sample times of |engine - reference| / max|reference|
 double trace_error(const Run& r, double ContactTraceRow::*ce, double a::Sample::*cr, double t_max = inf) {
   double scale = 0, err = 0;
@@ -116,6 +154,41 @@ double vx_at_rolling(const Run& r) {
       const double w = a0 / (a0 - a1);
       return r.rows[i - 1].v_x + w * (r.rows[i].v_x - r.rows[i - 1].v_x);
     }
+  }
+  return inf;
+}
+// End of hold sliding (Luding, slip_variant = hold): the engine keeps the spring at the dynamic level
+// l = mu_d F_C / k_t while |xi + v_t dt| > l(t + dt), i.e. while sigma v_t > dl/dt; CVODE's slip_to_stick
+// root is the same condition in continuous time (solve_contact.cpp, G_TANG in slip). Evaluated from the
+// rows: F_C = |F_n + kc delta - f0| (Eq. 21; f_n is the normal force), dl/dt by central differences, and
+// the contact-point slip velocity v_t = v.t - R_i omega_y with the normal of the current position: on a
+// wall n = z; on the fixed sphere at the origin n = (x, z)/(R_i + R_j - delta), x = int v_x dt
+// (trapezoid, O(dt^2)). On a sphere neither v_x - R omega (tilt n_x) nor v_t = 0 (the level falls with
+// the normal load as the particle moves over the top) is this event: they differ from it by 1.3e-3 and
+// 1.2e-3 of t_s in luding_jump_hold_fixed.
+double hold_end_time(const Run& r) {
+  const ContactCase& c = r.c;
+  const std::size_t n = r.rows.size();
+  const bool wall = c.partner == PartnerKind::wall;
+  std::vector<double> vt(n), level(n);
+  double x = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const ContactTraceRow& w = r.rows[i];
+    if (i > 0) x += 0.5 * c.dt * (r.rows[i - 1].v_x + w.v_x);
+    double nx = 0, nz = 1;
+    if (!wall) {
+      nx = x / (c.radius + c.partner_radius - w.delta_n);
+      nz = std::sqrt(1.0 - nx * nx);
+    }
+    vt[i] = w.v_x * nz - w.v_z * nx - c.radius * w.omega_y;
+    level[i] = c.luding.mu_d * std::fabs(w.f_n + c.luding.kc * w.delta_n - c.luding.f0) /
+               (c.luding.f_k * c.luding.k1);
+  }
+  const double sigma = vt[0] >= 0 ? 1.0 : -1.0;
+  auto g = [&](std::size_t i) { return sigma * vt[i] - (level[i + 1] - level[i - 1]) / (2.0 * c.dt); };
+  for (std::size_t i = 2; i + 1 < n; ++i) {
+    const double g0 = g(i - 1), g1 = g(i);
+    if (g0 > 0 && g1 <= 0) return r.rows[i - 1].t + g0 / (g0 - g1) * c.dt;
   }
   return inf;
 }
@@ -313,7 +386,34 @@ void normal_cases(std::vector<Case>& out) {
       Case k{"luding_damped_" + partner_tag(c), "normal", "Luding impact chi = 0.5 with damping e = 0.5, " + partner_name(c),
              with_dt(c, tc, 25, 4 * tc, 1), {}, "normal"};
       k.quantities.push_back(q("restitution", restitution, ref_e, damped, "CVODE"));
-      k.quantities.push_back(q("contact time", contact_time, ref_tc, damped, "CVODE"));
+      // The damping force -gamma_n v_n does not vanish at delta = 0: F_n jumps by F_J = gamma_n v_in (+ f0)
+      // when the contact opens (58 % of the peak force here). Its leapfrog impulse error changes the
+      // approach speed by -F_J/m dt (1/2 - phi_start) (see CrossingPhases), which moves the contact time by
+      // dtc/dv_in times that: a first-order term whose coefficient changes sign with the phase, as large as
+      // the smooth first-order (half-step damping) term. The raw contact time therefore has no fittable
+      // order (0.5-0.7 on dt0/2^k, with sign changes; it converges: 3e-7 at dt0/4096). Gated instead: the
+      // contact time minus that phase term, dtc/dv_in from the reference (central difference), which
+      // leaves the smooth first-order error (measured order 0.89-0.95).
+      const double gamma = a::luding_damping(
+          c.luding.k1, a::effective_mass(mass_i(c), pp.p == PartnerKind::wall ? 0.0 : mass_j(c)),
+          c.luding.restitution);
+      const double jump = (gamma * std::fabs(c.vz) + c.luding.f0) / inertial_mass(c);
+      const double dtc_dv = [&] {
+        const double h = 1e-5 * std::fabs(c.vz);
+        ContactCase fast = k.c, slow = k.c;
+        fast.vz -= h;
+        slow.vz += h;
+        return (a::solve_contact(fast).summary.contact_duration -
+                a::solve_contact(slow).summary.contact_duration) /
+               (2 * h);
+      }();
+      k.quantities.push_back(q(
+          "contact time (start-jump phase removed)",
+          [jump, dtc_dv](const Run& r) {
+            const CrossingPhases p = crossing_phases(r);
+            return contact_time(r) - dtc_dv * (-jump * r.c.dt * (0.5 - p.start));
+          },
+          ref_tc, damped, "CVODE"));
       k.quantities.push_back(tr("v_z", &ContactTraceRow::v_z, &a::Sample::v_z, damped));
       out.push_back(std::move(k));
     }
@@ -349,7 +449,16 @@ void normal_cases(std::vector<Case>& out) {
              with_dt(c, tc, 25, 1.5 * tc, 1), {}, "normal"};
       // F_0 switches on/off with the contact: a force jump inside a step, O(dt) event errors
       hertz_impact_quantities(k, event, false);
+      // e: first order with a phase-dependent coefficient (|F_0|/m dt (phi_end - phi_start), see
+      // hertz_f0_over_m); judged by its a priori one-step bound at every level, and the phase-corrected
+      // e by the reversible order (its remaining error is the smooth part of an elastic bounce).
       k.quantities.push_back(q("restitution", restitution, ref_e, event, "CVODE (= 1)"));
+      k.quantities.back().step_bound = [](const ContactCase& x) {
+        return hertz_f0_over_m(x) * x.dt / std::fabs(x.vz);
+      };
+      k.quantities.push_back(q(
+          "restitution (F_0 crossing phases removed)", restitution_f0_phase_corrected,
+          [](auto&, auto&) { return 1.0; }, reversible, "e = 1 (Hertz spring + constant F_0: conservative)"));
       k.quantities.push_back(tr("f_n", &ContactTraceRow::f_n, &a::Sample::f_n, event));
       out.push_back(std::move(k));
     }
@@ -469,9 +578,12 @@ void tangential_cases(std::vector<Case>& out) {
              with_dt(c, period, 25, 1.5 * ts, 1), {}, "tangential"};
       const double t_first = a::tangential_first_slip_time(kt2, mass_i(c), u0, c.luding.mu_s * fc);
       const double w0 = 3 * t_first, w1 = 0.8 * ts;
-      k.quantities.push_back(q("rolling time t_s", rolling_time,
-                               [](const ContactCase&, const a::Trace& t) { return ref_event_time(t, a::EventKind::slip_to_stick); },
-                               event, "CVODE slip_to_stick"));
+      k.quantities.push_back(q(
+          "rolling time t_s (end of hold sliding)", hold_end_time,
+          [](const ContactCase&, const a::Trace& t) {
+            return ref_event_time(t, a::EventKind::slip_to_stick);
+          },
+          event, "CVODE slip_to_stick"));
       k.quantities.push_back(tr("v_x", &ContactTraceRow::v_x, &a::Sample::v_x, event));
       k.quantities.push_back(tr("omega_y", &ContactTraceRow::omega_y, &a::Sample::omega_y, event));
       if (p == PartnerKind::wall) {

@@ -73,15 +73,22 @@ int write_verification_report(const std::filesystem::path& dir) {
      << "Engine path (`run_contact_case`: Simulation, kernels, walls, velocity Verlet) against `analytic/` "
         "(closed forms, CVODE). Each case runs at dt0/2^k, k = 0..6; error = |engine - reference| / scale "
         "(trace rows: max over the common output times of |engine - reference| / max |reference|). "
-        "Tolerance = the envelope max_k err_k 2^(-p_lo (6-k)) that the lowest acceptable order p_lo predicts for the "
-        "dt0/64 error from the coarser runs, + 1e-8 reference floor, capped by Kratos' tolerance where one exists (Chung & Ooi 1: 3e-3, 3: 1e-3). "
-        "Observed order = least-squares slope of -log2(err) per halving ('-' when at the reference floor). See verification/README.md.\n\n"
-     << "**" << n_pass << " / " << n_cases << " cases pass (" << n_qpass << " / " << n_q << " quantities pass, "
-     << n_open << " open); " << g(secs, "%.1f") << " s.** Chung & Ooi quantities are judged by the published "
-        "standard (1e-3, Kratos' strictest; 3e-3 for test 1); a sampled extremum detected at a discrete event by its "
-        "a priori one-step bound.\n\n"
-     << "## Open (reported, not gated; to be resolved)\n\n" << open_list.str() << "\n"
-     << "## Luding tangential force in sustained sliding: liggghts vs hold\n\n" << study.str() << "\n"
+        "Tolerance = the envelope max_k err_k 2^(-p_lo (6-k)) that the lowest acceptable order p_lo predicts "
+        "for the dt0/64 error from the coarser runs, + 1e-8 reference floor, capped by Kratos' tolerance "
+        "where one exists (Chung & Ooi 1: 3e-3, 3: 1e-3). Observed order = least-squares slope of -log2(err) "
+        "per halving ('-' when at the reference floor). See verification/README.md.\n\n"
+     << "**" << n_pass << " / " << n_cases << " cases pass (" << n_qpass << " / " << n_q
+     << " quantities pass, " << n_open << " open); " << g(secs, "%.1f")
+     << " s.** Chung & Ooi quantities are judged by the published standard (1e-3, Kratos' strictest; 3e-3 "
+        "for test 1); a sampled extremum detected at a discrete event, and a restitution across a force jump "
+        "at contact start/end, by its a priori one-step bound at every level.\n\n"
+     << "## Open (reported, not gated; to be resolved)\n\n"
+     << (n_open > 0 ? open_list.str()
+                    : std::string("None. The quantities open before are resolved: verification/README.md, "
+                                  "\"Resolved open quantities\".\n"))
+     << "\n"
+     << "## Luding tangential force in sustained sliding: liggghts vs hold\n\n"
+     << study.str() << "\n"
      << "## Plots\n\n";
   std::istringstream pl(plots.str());
   std::string id, kind;

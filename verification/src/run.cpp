@@ -40,20 +40,9 @@ void write_csv(const std::filesystem::path& file, const Run& r) {
 } // namespace
 
 const std::vector<OpenQuantity>& open_quantities() {
-  static const std::vector<OpenQuantity> list = {
-      {"luding_damped_wall", "contact time",
-       "converges to a 4e-4 offset from CVODE (errors grow from dt0/16 to dt0/64); engine or reference "
-       "contact-end definition under damping with the force-free zone delta < delta_0 to be resolved"},
-      {"luding_damped_fixed", "contact time", "as luding_damped_wall"},
-      {"luding_damped_free", "contact time", "as luding_damped_wall"},
-      {"hertz_cohesion_wall", "restitution",
-       "first order as expected but noisy (fitted order 0.78 against the 0.8 floor); needs an a priori one-step "
-       "bound for the cohesive pull-off at contact end"},
-      {"luding_jump_hold_fixed", "rolling time t_s",
-       "sphere rolling over a fixed sphere: observed order 0.4-0.5 (near-grazing slip-to-stick event?)"},
-      {"luding_jump_hold_fixed", "trace v_x (max err / max |ref|)", "as its rolling time"},
-      {"luding_jump_hold_fixed", "trace omega_y (max err / max |ref|)", "as its rolling time"},
-  };
+  // Resolved (verification/README.md, "Resolved open quantities"): the Luding damped contact time, the
+  // Hertz cohesion restitution on the wall and luding_jump_hold_fixed. None is open at present.
+  static const std::vector<OpenQuantity> list = {};
   return list;
 }
 
@@ -125,6 +114,7 @@ CaseResult run_case(const Case& k, const std::filesystem::path* trace_dir) {
         r.error_ok = r.error_ok && std::isfinite(r.err[l]) && r.err[l] <= bound;
       }
       r.order_ok = true;
+      r.band = "a priori one-step bound; order not judged";
     }
     for (const OpenQuantity& o : open_quantities())
       if (o.case_id == k.id && o.quantity == Q.name) {
