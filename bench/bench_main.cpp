@@ -22,6 +22,7 @@
 #include "dosator/simulation.hpp"
 
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 #include <omp.h>
 
 #include <cstdio>
@@ -120,6 +121,11 @@ void BM_Step(benchmark::State& state) {
   state.counters["contacts/particle"] = contacts / dn;
   state.counters["bytes/particle"] = bytes / dn;
   state.counters["rebuilds"] = static_cast<double>(sim.neighbour_list().builds - builds0);
+  // Peak resident memory of the whole process over N: meaningful when one benchmark runs per process
+  // (bench/run.sh --benchmark_filter='BM_Step/luding/N:1000000/threads:1$'), otherwise an upper bound.
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  state.counters["peak_rss_bytes/particle"] = 1024.0 * static_cast<double>(usage.ru_maxrss) / dn;
 }
 
 // The force evaluation alone (the engine's own compute_forces: zeroing + the pair loop; no walls here),
@@ -177,7 +183,7 @@ void BM_Rebuild(benchmark::State& state) {
 
 void step_args(benchmark::internal::Benchmark* b) {
   b->ArgNames({"N", "threads"});
-  for (long n : {10000L, 100000L})
+  for (long n : {10000L, 100000L, 1000000L})
     for (long t : {1L, 2L}) b->Args({n, t});
   b->Unit(benchmark::kMillisecond)->UseRealTime();
 }

@@ -177,9 +177,12 @@ void Simulation::pair_forces(const std::vector<typename Law::Parameters>& table,
   std::size_t touching = 0;
   // Two phases: even slabs, then odd slabs. A slab's rows touch only its own and the next slab's
   // particles, so slabs of one phase never write the same particle, and each particle's sum order is
-  // fixed by the list alone (bitwise identical results for any thread count).
+  // fixed by the list alone (bitwise identical results for any thread count). Static schedule: a thread
+  // gets the same block of slabs in both phases, i.e. about the particles it owns in the integration loops
+  // (sorted by x), so particle data stays in its core's cache. Measured on 42,124 particles (2 cores):
+  // 2 threads 10.0 -> 13.4 M particle-steps/s against schedule(dynamic, 1) (bench/RESULTS.md).
   for (std::size_t phase = 0; phase < 2; ++phase) {
-#pragma omp parallel for schedule(dynamic, 1) reduction(+ : touching)
+#pragma omp parallel for schedule(static) reduction(+ : touching)
     for (std::size_t s = phase; s < slabs; s += 2) {
       for (std::uint32_t i = list.slab_start[s]; i < list.slab_start[s + 1]; ++i) {
         const Vec3 xi = p.position[i], vi = p.velocity[i], wi = p.angular_velocity[i];
