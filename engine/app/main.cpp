@@ -203,7 +203,19 @@ int run_step(const std::string& bed, const std::string& model, long steps, doubl
 
 } // namespace
 
+// OpenMP threads that spin at barriers (libgomp's default spins before sleeping) collapse when another
+// process shares the cores: a 2-thread dose ran 10x slower next to a compiler, and a unit-test dip 10x slower
+// with OMP_WAIT_POLICY=active (measured 2026-12-14). Sleeping at barriers costs nothing measurable on an
+// idle machine (bench/RESULTS.md), so dosator runs passive unless the user chose a policy. libgomp reads the
+// variable when it is loaded, before main(), hence the re-exec; if that fails we simply go on.
+static void default_to_passive_waiting(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+  if (::setenv("OMP_WAIT_POLICY", "passive", 1) != 0) return;
+  ::execv("/proc/self/exe", argv);
+}
+
 int main(int argc, char** argv) try {
+  default_to_passive_waiting(argv);
   CLI::App app{"dosator: DEM simulation of the dosator capsule-filling process"};
   app.set_version_flag("--version", std::string("dosator ") + dosator::version);
   app.require_subcommand(1);
