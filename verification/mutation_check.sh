@@ -1,14 +1,14 @@
 #!/bin/sh
 # Mutation proof: build the engine with a one-line sed-patched copy of the source tree and check that the
 # verification gate catches it (tests that pass on the unpatched tree must fail). Scratch dirs under
-# ${SCRATCH:-/tmp/dosator-mutation}. Usage: nice -n 10 verification/mutation_check.sh
+# ${SCRATCH:-/tmp/dosator-mutation}. Usage: [JOBS=2] nice -n 10 verification/mutation_check.sh
 set -u
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 SCRATCH=${SCRATCH:-/tmp/dosator-mutation}
 mkdir -p "$SCRATCH"
 run_gate() { # $1 = source tree, $2 = build dir; prints the list of failing tests
   cmake -S "$1" -B "$2" -DCMAKE_BUILD_TYPE=Release -DDOSATOR_BUILD_BENCH=OFF >"$2.configure.log" 2>&1 || { echo "CONFIGURE-FAILED"; return; }
-  cmake --build "$2" -j1 --target verification_tests >"$2.build.log" 2>&1 || { echo "BUILD-FAILED"; return; }
+  cmake --build "$2" -j"${JOBS:-1}" --target verification_tests >"$2.build.log" 2>&1 || { echo "BUILD-FAILED"; return; }
   "$2/verification/verification_tests" 2>/dev/null | sed -n 's/^\[  FAILED  \] \(Cases[^ ,]*\|SlidingStudy[^ ,]*\).*/\1/p' | sort -u
 }
 mutate() { # $1 = name, $2 = file, $3 = sed expression
