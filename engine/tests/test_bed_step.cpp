@@ -3,6 +3,8 @@
 #include "dosator/error.hpp"
 #include "dosator/hdf5_io.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -16,55 +18,10 @@ using namespace dosator;
 
 namespace {
 
-class BedStep : public ::testing::Test {
-protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir = fs::temp_directory_path() /
-          ("dosator_step_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  fs::path dir;
-};
+class BedStep : public test::ScratchDirTest {};
 
-// A small bed: a jittered lattice of 100-220 um spheres in a 1.5 x 1.5 mm periodic box, some touching each
-// other and the floor, with velocities and spins that do not round-trip through short decimals.
-Simulation small_bed() {
-  Material m;
-  SimulationSettings s;
-  Simulation sim = make_bed_simulation(ContactModelKind::luding, m, m, 1.5e-3, 1.5e-3, s);
-  std::uint64_t state = 12345;
-  auto uniform = [&] {
-    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-    return static_cast<double>(state >> 11) * 0x1.0p-53;
-  };
-  const double pitch = 0.19e-3;
-  for (int ix = 0; ix < 7; ++ix)
-    for (int iy = 0; iy < 7; ++iy)
-      for (int iz = 0; iz < 3; ++iz) {
-        const double r = 0.5 * (100e-6 + 120e-6 * uniform());
-        const Vec3 x{(ix + 0.5) * pitch * 1.1 + 10e-6 * uniform(),
-                     (iy + 0.5) * pitch * 1.1 + 10e-6 * uniform(), r * 0.995 + iz * pitch};
-        sim.particles().add(x, r, m.density, 0, {uniform() - 0.5, uniform() - 0.5, -uniform()},
-                            {1e3 * uniform(), -1e3 * uniform(), 1e2 * uniform()});
-      }
-  sim.prepare();
-  return sim;
-}
-
-std::string thrown(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
+using test::small_bed;
+using test::thrown;
 
 } // namespace
 
