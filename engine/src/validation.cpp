@@ -664,16 +664,6 @@ Trace as_reference(Trace t, const std::string& bed_name) {
   return t;
 }
 
-// The configuration text `dosator bed|dose` stores with its output: the file, then "# --set" lines.
-std::string stored_config(const fs::path& file, const std::vector<std::string>& sets) {
-  std::ifstream in(file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  std::string out = text.str();
-  for (const std::string& o : sets)
-    out += "\n# --set " + o;
-  return out;
-}
 
 // True if `output` (a bed or trace file) exists and was written from this configuration (same keys and
 // values, comments and number layout aside: same_configuration).
@@ -862,7 +852,7 @@ int run_validation(const ValidateOptions& o) {
     t.argv = {program.string(),  "bed",       b.config.string(),      "--out",
               t.output.string(), "--threads", std::to_string(threads)};
     t.cost = e.estimated_cost();
-    if (reuse && written_from(t.output, stored_config(b.config, {}))) t.state = TaskState::reused;
+    if (reuse && written_from(t.output, configuration_text(b.config, {}))) t.state = TaskState::reused;
     bed_task[e.bed] = static_cast<int>(tasks.size());
     tasks.push_back(t);
   }
@@ -888,7 +878,7 @@ int run_validation(const ValidateOptions& o) {
     }
     const bool bed_reused = tasks[t.dependency].state == TaskState::reused;
     const fs::path checkpoint = t.output.string() + ".checkpoint.h5";
-    const bool same_config = reuse && bed_reused && written_from(t.output, stored_config(e.config, o.sets));
+    const bool same_config = reuse && bed_reused && written_from(t.output, configuration_text(e.config, o.sets));
     if (same_config && complete_trace(t.output))
       t.state = TaskState::reused;
     else if (same_config && fs::exists(checkpoint))

@@ -4,6 +4,8 @@
 #include "dosator/version.hpp"
 #include "dosator/walls.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -15,10 +17,12 @@
 namespace fs = std::filesystem;
 using namespace dosator;
 
-// libhdf5 1.10 itself leaks a few small blocks on some error paths while rejecting corrupt files (no identifier
-// of ours stays open: every test checks h5::open_object_count() == 0). Suppress only allocations made inside
-// libhdf5 when this executable runs under LeakSanitizer (ci/test.sh); a no-op otherwise.
-extern "C" const char* __lsan_default_suppressions() { return "leak:libhdf5\n"; }
+// libhdf5 1.10 itself leaks a few small blocks on some error paths while rejecting corrupt files (no
+// identifier of ours stays open: every test checks h5::open_object_count() == 0). Suppress only allocations
+// made inside libhdf5 when this executable runs under LeakSanitizer (ci/test.sh); a no-op otherwise.
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:libhdf5\n";
+}
 
 namespace {
 
@@ -47,16 +51,8 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-void spit(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << text;
-}
-
-bool no_temp_files(const fs::path& dir) {
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().filename().string().find(".tmp.") != std::string::npos) return false;
-  return true;
-}
+using test::no_temp_files;
+using test::spit;
 
 template <class T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
@@ -96,13 +92,14 @@ void expect_same_state(const Simulation::State& a, const Simulation::State& b) {
   EXPECT_EQ(std::memcmp(&l.skin, &m.skin, sizeof(double)), 0);
   EXPECT_EQ(l.builds, m.builds);
   ASSERT_EQ(a.wall_history.size(), b.wall_history.size());
-  for (std::size_t w = 0; w < a.wall_history.size(); ++w) EXPECT_TRUE(same_bits(a.wall_history[w], b.wall_history[w]));
+  for (std::size_t w = 0; w < a.wall_history.size(); ++w)
+    EXPECT_TRUE(same_bits(a.wall_history[w], b.wall_history[w]));
   EXPECT_EQ(std::memcmp(&a.time, &b.time, sizeof(double)), 0);
   EXPECT_EQ(a.steps, b.steps);
 }
 
-// ~320 cohesive Luding particles in a periodic column, packed slightly overlapping and falling at 0.2 m/s on a
-// plane floor: pair and wall contacts with non-zero springs and delta_max within a few hundred steps.
+// ~320 cohesive Luding particles in a periodic column, packed slightly overlapping and falling at 0.2 m/s on
+// a plane floor: pair and wall contacts with non-zero springs and delta_max within a few hundred steps.
 Simulation make_simulation() {
   const double r = 80e-6, spacing = 0.99 * 2 * r;
   const int per_side = 8, layers = 5;
@@ -183,8 +180,8 @@ TEST_F(Hdf5Io, LayerRoundTripsEveryTypeAndCompressesLargeDatasets) {
   EXPECT_EQ(f.attribute_kind("real"), h5::AttributeKind::real);
   EXPECT_EQ(f.attribute_kind("int"), h5::AttributeKind::integer);
   const h5::Group g = f.open_group("g");
-  EXPECT_EQ(g.link_names(), (std::vector<std::string>{"z_big", "small", "i64", "u64", "u32", "u16", "u8", "vec",
-                                                      "empty", "empty_vec"}));
+  EXPECT_EQ(g.link_names(), (std::vector<std::string>{"z_big", "small", "i64", "u64", "u32", "u16", "u8",
+                                                      "vec", "empty", "empty_vec"}));
   EXPECT_TRUE(same_bits(g.open_dataset("z_big").read_double(), big));
   EXPECT_EQ(g.open_dataset("z_big").string_attribute("units"), "m");
   EXPECT_TRUE(same_bits(g.open_dataset("small").read_double(), small));
@@ -227,7 +224,8 @@ TEST_F(Hdf5Io, TraceRoundTripKeepsOrderUnitsAndAttributes) {
   const Trace r = read_trace(path);
   EXPECT_EQ(r.names, t.names);
   ASSERT_EQ(r.columns.size(), 3u);
-  for (std::size_t k = 0; k < 3; ++k) EXPECT_TRUE(same_bits(r.columns[k], t.columns[k]));
+  for (std::size_t k = 0; k < 3; ++k)
+    EXPECT_TRUE(same_bits(r.columns[k], t.columns[k]));
   EXPECT_EQ(r.units, t.units);
   EXPECT_EQ(r.text_attributes.at("config"), t.text_attributes.at("config"));
   EXPECT_EQ(r.text_attributes.at("program_version"), std::string(dosator::version));
@@ -282,7 +280,8 @@ TEST_F(Hdf5Io, StateRoundTripContinuesBitwiseIdentically) {
     springs += norm(h.spring) > 0;
     plastic += h.delta_max > 0;
   }
-  for (const auto& h : saved.wall_history.at(0)) wall_springs += norm(h.spring) > 0;
+  for (const auto& h : saved.wall_history.at(0))
+    wall_springs += norm(h.spring) > 0;
   EXPECT_GT(springs, 20u);
   EXPECT_GT(plastic, 20u);
   EXPECT_GT(wall_springs, 5u);
@@ -327,7 +326,8 @@ TEST_F(Hdf5Io, StateRejectsForeignTruncatedCorruptAndInconsistentFiles) {
 
   // Truncated at several lengths: always an exception naming the file, never a crash.
   for (double fraction : {0.0, 0.01, 0.3, 0.5, 0.9, 0.999}) {
-    spit(dir / "cut.h5", bytes.substr(0, static_cast<std::size_t>(fraction * static_cast<double>(bytes.size()))));
+    spit(dir / "cut.h5",
+         bytes.substr(0, static_cast<std::size_t>(fraction * static_cast<double>(bytes.size()))));
     try {
       (void)read_state(dir / "cut.h5");
       ADD_FAILURE() << "truncated to " << fraction << " was accepted";
@@ -342,7 +342,8 @@ TEST_F(Hdf5Io, StateRejectsForeignTruncatedCorruptAndInconsistentFiles) {
   for (std::size_t k = 0; k < blocks; ++k) {
     std::string damaged = bytes;
     const std::size_t at = k * (bytes.size() - 32) / blocks;
-    for (std::size_t b = 0; b < 32; ++b) damaged[at + b] = static_cast<char>(damaged[at + b] ^ 0x5A);
+    for (std::size_t b = 0; b < 32; ++b)
+      damaged[at + b] = static_cast<char>(damaged[at + b] ^ 0x5A);
     spit(dir / "bad.h5", damaged);
     try {
       expect_same_state(s, read_state(dir / "bad.h5"));
@@ -380,13 +381,14 @@ TEST_F(Hdf5Io, WritesAreAtomic) {
   const fs::path path = dir / "state.h5";
   write_state(path, s);
   const std::string before = slurp(path);
-  EXPECT_THROW(write_hdf5_atomically(path,
-                                     [](h5::File& f) {
-                                       f.set_string_attribute("format", "dosator-state");
-                                       f.create_group("particles").write("radius", std::vector<double>(1000, 1.0));
-                                       throw std::runtime_error("disk full (simulated)");
-                                     }),
-               std::runtime_error);
+  EXPECT_THROW(
+      write_hdf5_atomically(path,
+                            [](h5::File& f) {
+                              f.set_string_attribute("format", "dosator-state");
+                              f.create_group("particles").write("radius", std::vector<double>(1000, 1.0));
+                              throw std::runtime_error("disk full (simulated)");
+                            }),
+      std::runtime_error);
   EXPECT_EQ(slurp(path), before);
   EXPECT_TRUE(no_temp_files(dir));
   EXPECT_EQ(read_state(path).time, 1.0);

@@ -23,16 +23,8 @@ namespace {
 
 class LiggghtsIo : public test::ScratchDirTest {};
 
-void spit(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << text;
-}
-
-bool no_temp_files(const fs::path& dir) {
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().filename().string().find(".tmp.") != std::string::npos) return false;
-  return true;
-}
+using test::no_temp_files;
+using test::spit;
 
 using test::small_bed;
 using test::thrown;

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <string>
 
@@ -40,6 +41,19 @@ inline std::string thrown(const std::function<void()>& f) {
     return e.what();
   }
   return "(no InputError)";
+}
+
+// Writes `text` to `p` (malformed input files for error tests).
+inline void spit(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << text;
+}
+
+// True if no atomic-write temporary (".tmp.") is left in `dir`.
+inline bool no_temp_files(const std::filesystem::path& dir) {
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) return false;
+  return true;
 }
 
 // A small bed: a jittered lattice of 100-220 um spheres in a 1.5 x 1.5 mm periodic box, some touching each
