@@ -8,6 +8,16 @@
 //   BM_PairLoop<model>/N         the force evaluation alone, serial: Simulation::reevaluate_forces (the
 //                                engine's compute_forces: force zeroing + the pair loop, no walls here),
 //                                exactly the code a step runs, without the springs advancing.
+//   BM_ContactLaw<model>/N       the contact law alone (Law::evaluate, the kernel the pair loop calls),
+//                                serial, over the touching pairs of the same packing with their
+//                                kinematics precomputed into an array: no neighbour list, no gathers
+//                                of particle data, no force scatter. contacts/s here against
+//                                BM_PairLoop's says how much of the pair loop is the law's arithmetic.
+//   BM_PairGeometry/N/scatter    the pair loop without the law, serial: list traversal, gathers of
+//                                particle data, minimum image, touching test and the kinematics of
+//                                Simulation::pair_forces; scatter = 1 also adds a stand-in force
+//                                (overlap x normal) to both particles as the loop does. With
+//                                BM_ContactLaw it splits BM_PairLoop's time into law / geometry / scatter.
 //   BM_Rebuild/N/threads/carry   rebuild_neighbour_list at the engine's default skin (r_min / 4);
 //                                carry = 1 passes the previous list (history carried over, the path
 //                                Simulation takes), 0 a fresh one.
@@ -30,6 +40,7 @@
 #include <map>
 #include <memory>
 #include <stdexcept>
+#include <type_traits>
 
 namespace {
 
@@ -153,6 +164,107 @@ void BM_PairLoop(benchmark::State& state) {
   state.counters["contacts/particle"] = static_cast<double>(touching) / dn;
 }
 
+// The law over the touching pairs of the packing; their kinematics computed once as
+// Simulation::pair_forces does (minimum image, unit normal from j to i, Eq. 2, 7, 8).
+template <ContactModelKind Model>
+void BM_ContactLaw(benchmark::State& state) {
+  using Law = std::conditional_t<Model == ContactModelKind::hertz, HertzLaw, LudingLaw>;
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const Bed& b = bed(n);
+  Particles p = b.particles;
+  NeighbourList list;
+  std::vector<std::uint32_t> new_to_old;
+  rebuild_neighbour_list(p, b.box, default_skin(p), list, new_to_old);
+  const Vec3 half = b.box.half_length(), full = b.box.full_length();
+  std::vector<PairKinematics> kin;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+      const std::uint32_t j = list.partner[e];
+      const Vec3 d = minimum_image(p.position[i] - p.position[j], half, full);
+      const double sum_r = p.radius[i] + p.radius[j], dist = norm(d);
+      if (dist >= sum_r) continue;
+      PairKinematics k;
+      k.normal = (1.0 / dist) * d;
+      k.overlap = sum_r - dist;
+      k.effective_radius = p.radius[i] * p.radius[j] / sum_r;
+      k.effective_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+      // A spread of relative velocities (the packing is at rest): both slip states and load branches occur.
+      const double u = 0.01 * static_cast<double>(kin.size() % 7) - 0.03;
+      k.relative_velocity = contact_relative_velocity(Vec3{u, -u, 0.5 * u}, Vec3{}, p.radius[i], Vec3{},
+                                                      Vec3{}, p.radius[j], k.normal);
+      kin.push_back(k);
+    }
+  const Material material{};
+  typename Law::Parameters table;
+  if constexpr (Model == ContactModelKind::hertz)
+    table = mix_hertz(material.hertz, material.hertz, false, material.density);
+  else
+    table = mix_luding(material.luding, material.luding, false);
+  std::vector<ContactHistory> history(kin.size());
+  Vec3 sink{};
+  for (auto _ : state) {
+    for (std::size_t c = 0; c < kin.size(); ++c)
+      sink += Law::evaluate(kin[c], table, history[c], 1e-9).force;
+    benchmark::DoNotOptimize(sink);
+  }
+  state.counters["contacts/s"] =
+      benchmark::Counter(static_cast<double>(kin.size()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["contacts/particle"] = static_cast<double>(kin.size()) / static_cast<double>(n);
+}
+
+void BM_PairGeometry(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const bool scatter = state.range(1) != 0;
+  const Bed& b = bed(n);
+  Particles p = b.particles;
+  NeighbourList list;
+  std::vector<std::uint32_t> new_to_old;
+  rebuild_neighbour_list(p, b.box, default_skin(p), list, new_to_old);
+  const Vec3 half = b.box.half_length(), full = b.box.full_length();
+  std::size_t touching = 0;
+  for (auto _ : state) {
+    Vec3 sink{};
+    touching = 0;
+    for (std::uint32_t i = 0; i < p.size(); ++i) {
+      const Vec3 xi = p.position[i], vi = p.velocity[i], wi = p.angular_velocity[i];
+      const double ri = p.radius[i], mi = p.mass[i];
+      Vec3 fi{};
+      for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+        const std::uint32_t j = list.partner[e];
+        const Vec3 d = minimum_image(xi - p.position[j], half, full);
+        const double rj = p.radius[j];
+        const double sum_r = ri + rj;
+        const double dist2 = dot(d, d);
+        if (dist2 >= sum_r * sum_r) continue;
+        ++touching;
+        const double dist = std::sqrt(dist2);
+        PairKinematics k;
+        k.normal = (1.0 / dist) * d;
+        k.overlap = sum_r - dist;
+        k.effective_radius = ri * rj / sum_r;
+        const double mj = p.mass[j];
+        k.effective_mass = mi * mj / (mi + mj);
+        k.relative_velocity =
+            contact_relative_velocity(vi, wi, ri, p.velocity[j], p.angular_velocity[j], rj, k.normal);
+        const Vec3 f = (k.overlap * k.effective_radius * k.effective_mass) * k.normal + k.relative_velocity;
+        if (scatter) {
+          fi += f;
+          p.force[j] -= f;
+        } else {
+          sink += f;
+        }
+      }
+      if (scatter) p.force[i] += fi;
+    }
+    benchmark::DoNotOptimize(sink);
+    benchmark::ClobberMemory();
+  }
+  const double entries = static_cast<double>(list.pair_count());
+  state.counters["entries/s"] = benchmark::Counter(entries, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["contacts/s"] =
+      benchmark::Counter(static_cast<double>(touching), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void BM_Rebuild(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
@@ -204,6 +316,23 @@ BENCHMARK(BM_PairLoop<ContactModelKind::luding>)
     ->ArgName("N")
     ->Arg(10000)
     ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_ContactLaw<ContactModelKind::hertz>)
+    ->Name("BM_ContactLaw/hertz")
+    ->ArgName("N")
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_ContactLaw<ContactModelKind::luding>)
+    ->Name("BM_ContactLaw/luding")
+    ->ArgName("N")
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_PairGeometry)
+    ->ArgNames({"N", "scatter"})
+    ->ArgsProduct({{100000}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_Rebuild)

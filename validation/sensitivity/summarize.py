@@ -1,0 +1,150 @@
+#!/usr/bin/python3
+"""Tabulate the sensitivity studies of validation/sensitivity/run.sh (README.md there).
+
+Usage: validation/sensitivity/summarize.py WORK [--full FULL_WORK] [--plot PNG]
+
+Reads every finished bed (bed_*.h5) and dosing trace (run*.h5 with a .done marker or complete steps) in
+WORK, and the full-suite beds/traces in FULL_WORK (default /work/runs/full), and prints Markdown tables:
+bulk density per bed (model, v_set, box) and final (dosed) mass per run with the differences the studies
+ask about. --plot writes bulk density over v_set for both models. Needs h5py (python3-h5py).
+"""
+import glob
+import os
+import re
+import sys
+
+import h5py
+import numpy as np
+
+THESIS_DENSITY = {"luding": (0.8, 819.1), "hertz": (0.6, 807.6)}  # thesis 3.2.3: v_set, kg/m^3
+
+
+def attr(f, key, default=None):
+    v = f.attrs.get(key, default)
+    if isinstance(v, bytes):
+        v = v.decode()
+    return v
+
+
+def overrides(config):
+    """The --set overrides recorded in a stored configuration ('# --set key=value' lines)."""
+    return dict(re.findall(r"^# --set ([\w.]+)=(\S+)", config or "", re.M))
+
+
+def bed_row(path):
+    with h5py.File(path, "r") as f:
+        cfg = attr(f, "config", "")
+        sets = overrides(cfg)
+        model = attr(f, "model")
+        bo = sets.get("hertz.bond_number")
+        label = model + (f" (Bo = {bo})" if bo is not None else "")
+        return {
+            "file": os.path.basename(path), "model": label, "v_set": float(attr(f, "settling_velocity")),
+            "box_mm": float(attr(f, "box_x")) * 1e3, "particles": int(f["particles"].attrs["count"]),
+            "bulk_density": float(attr(f, "bulk_density")), "solid_fraction": float(attr(f, "solid_fraction")),
+            "settle_ms": float(attr(f, "time")) * 1e3,
+        }
+
+
+def run_row(path):
+    with h5py.File(path, "r") as f:
+        t = f["trace/t"][()]
+        mass = f["trace/mass"][()]
+        z = f["trace/z"][()]
+        steps = int(attr(f, "steps"))
+        dt = float(attr(f, "dt"))
+        complete = len(t) > 0 and t[-1] >= (steps - 0.5) * dt
+        sets = overrides(attr(f, "config", ""))
+        mu_d = sets.get("luding.mu_d", re.findall(r"^mu_d\s*=\s*(\S+)", attr(f, "config", ""), re.M)[-1])
+        bottom = int(np.argmin(z))
+        return {
+            "file": os.path.basename(path), "box_mm": float(attr(f, "box_x")) * 1e3, "dt": dt,
+            "mu_d": float(mu_d), "particles": int(attr(f, "particles")), "complete": complete,
+            "t_ms": t[-1] * 1e3 if len(t) else 0.0, "final_mg": mass[-1] * 1e6 if len(mass) else float("nan"),
+            "bottom_mg": mass[bottom] * 1e6, "wall_min": float(attr(f, "wall_seconds", 0.0)) / 60,
+            "threads": int(attr(f, "threads", 0)),
+        }
+
+
+def main(argv):
+    if len(argv) < 2:
+        print(__doc__)
+        return 2
+    work = argv[1]
+    full = argv[argv.index("--full") + 1] if "--full" in argv else "/work/runs/full"
+    plot = argv[argv.index("--plot") + 1] if "--plot" in argv else None
+    beds = [bed_row(p) for p in sorted(glob.glob(os.path.join(work, "bed_*.h5")) +
+                                       glob.glob(os.path.join(full, "beds", "bed_*_h5.h5")))
+            if not p.endswith(".checkpoint.h5")]
+    runs = [run_row(p) for p in sorted(glob.glob(os.path.join(work, "run*.h5")) +
+                                       glob.glob(os.path.join(full, "traces", "run01_luding.h5")))
+            if not p.endswith(".checkpoint.h5")]
+
+    print("## Bulk density of the h = 5 mm bed\n")
+    print("| bed | model | v_set [m/s] | box [mm] | particles | settled after [ms] | bulk density [kg/m^3] "
+          "| solid fraction | vs thesis |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for b in sorted(beds, key=lambda b: (b["model"], b["v_set"], b["box_mm"])):
+        ref = THESIS_DENSITY.get(b["model"])
+        vs = f"{100 * (b['bulk_density'] / ref[1] - 1):+.1f} % (thesis {ref[1]} at {ref[0]})" \
+            if ref and abs(ref[0] - b["v_set"]) < 1e-9 else ""
+        print(f"| {b['file']} | {b['model']} | {b['v_set']:.1f} | {b['box_mm']:.1f} | {b['particles']:,} | "
+              f"{b['settle_ms']:.1f} | {b['bulk_density']:.1f} | {b['solid_fraction']:.3f} | {vs} |")
+
+    print("\n## Run 1 (Table 4: 2500 cph, d 1.9 mm, cl 2.5 mm, h 5 mm; experiment 6.0 mg)\n")
+    print("| trace | box [mm] | dt [s] | mu_d | particles | complete | final mass [mg] | mass at the bottom [mg] "
+          "| wall [min] | threads |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for r in runs:
+        done = "yes" if r["complete"] else f"no (t = {r['t_ms']:.1f} ms)"
+        print(f"| {r['file']} | {r['box_mm']:.1f} | {r['dt']:.0e} | {r['mu_d']} | {r['particles']:,} | {done} | "
+              f"{r['final_mg']:.3f} | {r['bottom_mg']:.3f} | {r['wall_min']:.1f} | {r['threads']} |")
+
+    def find(box, dt, mu_d):
+        for r in runs:
+            if r["complete"] and abs(r["box_mm"] - box) < 1e-6 and abs(r["dt"] - dt) < 1e-12 \
+                    and abs(r["mu_d"] - mu_d) < 1e-9:
+                return r
+        return None
+
+    print("\n## Differences\n")
+    for what, a, b in [("box 4.5 mm vs 6 mm (dt 1e-7, mu_d 0.3)", (4.5, 1e-7, 0.3), (6.0, 1e-7, 0.3)),
+                       ("dt 2e-7 vs 1e-7 (box 4.5 mm, mu_d 0.3)", (4.5, 2e-7, 0.3), (4.5, 1e-7, 0.3)),
+                       ("mu_d 0.24 vs 0.3 (box 4.5 mm, dt 2e-7)", (4.5, 2e-7, 0.24), (4.5, 2e-7, 0.3))]:
+        ra, rb = find(*a), find(*b)
+        if ra and rb:
+            print(f"- {what}: {ra['final_mg']:.3f} vs {rb['final_mg']:.3f} mg, "
+                  f"{100 * (ra['final_mg'] / rb['final_mg'] - 1):+.2f} %")
+        else:
+            print(f"- {what}: not (yet) available")
+
+    if plot:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(6, 4))
+        models = sorted({b["model"] for b in beds}, key=lambda m: (not m.startswith("luding"), m))
+        for model, marker in zip(models, "osv^D<>"):
+            pts = sorted((b["v_set"], b["bulk_density"]) for b in beds if b["model"] == model and b["box_mm"] < 3)
+            if pts:
+                ax.plot(*zip(*pts), marker=marker, label=f"{model}, 2 x 2 mm box")
+            big = [(b["v_set"], b["bulk_density"]) for b in beds if b["model"] == model and b["box_mm"] > 5]
+            if big:
+                ax.plot(*zip(*big), marker=marker, ls="none", mfc="none", ms=10, label=f"{model}, 6 x 6 mm box")
+        for model, (v, rho) in THESIS_DENSITY.items():
+            ax.plot([v], [rho], "k*", ms=10)
+            ax.annotate(f"thesis {model}", (v, rho), textcoords="offset points", xytext=(6, -10), fontsize=8)
+        ax.set_xlabel("settling velocity v_set [m/s]")
+        ax.set_ylabel("bulk density [kg/m^3]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        tmp = plot + ".tmp.png"
+        fig.savefig(tmp, dpi=120)
+        os.replace(tmp, plot)
+        print(f"\nplot: {plot}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
