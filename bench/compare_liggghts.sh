@@ -56,7 +56,7 @@ fi
 [[ -x $dosator ]] || { echo "compare_liggghts: $dosator not found: run ci/build.sh first" >&2; exit 1; }
 mpi_flags=(--oversubscribe)
 [[ $(id -u) -eq 0 ]] && mpi_flags+=(--allow-run-as-root)
-export OMP_WAIT_POLICY=passive
+# dosator picks its own OpenMP waiting (a short spin, engine/app/main.cpp); LIGGGHTS runs MPI only.
 
 mkdir -p "$work"
 work=$(cd "$work" && pwd)

@@ -203,19 +203,22 @@ int run_step(const std::string& bed, const std::string& model, long steps, doubl
 
 } // namespace
 
-// OpenMP threads that spin at barriers (libgomp's default spins before sleeping) collapse when another
-// process shares the cores: a 2-thread dose ran 10x slower next to a compiler, and a unit-test dip 10x slower
-// with OMP_WAIT_POLICY=active (measured 2026-12-14). Sleeping at barriers costs nothing measurable on an
-// idle machine (bench/RESULTS.md), so dosator runs passive unless the user chose a policy. libgomp reads the
-// variable when it is loaded, before main(), hence the re-exec; if that fails we simply go on.
-static void default_to_passive_waiting(char** argv) {
-  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
-  if (::setenv("OMP_WAIT_POLICY", "passive", 1) != 0) return;
+// OpenMP threads that spin at barriers collapse when another process shares the cores: with libgomp's
+// default spin (300,000 rounds before sleeping) a 2-thread dose ran 10x slower next to a compiler, and with
+// OMP_WAIT_POLICY=active a unit-test dip 10x slower (measured 2026-12-14). Sleeping at once (passive) is safe
+// but costs each of the ~8 parallel regions of a step a futex wake-up: on the idle machine 2 threads ran
+// 11.9 M particle-steps/s passive against 12.6 M with a short spin of 10,000 rounds (42k bed, three
+// interleaved rounds each), and next to two busy processes the short spin was no slower (3.1 against
+// 2.8 M). So dosator spins briefly, then sleeps (GOMP_SPINCOUNT=10000), unless the user set either
+// variable. libgomp reads them when it is loaded, before main(), hence the re-exec; if that fails we go on.
+static void default_to_short_spin(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr) return;
+  if (::setenv("GOMP_SPINCOUNT", "10000", 1) != 0) return;
   ::execv("/proc/self/exe", argv);
 }
 
 int main(int argc, char** argv) try {
-  default_to_passive_waiting(argv);
+  default_to_short_spin(argv);
   CLI::App app{"dosator: DEM simulation of the dosator capsule-filling process"};
   app.set_version_flag("--version", std::string("dosator ") + dosator::version);
   app.require_subcommand(1);
