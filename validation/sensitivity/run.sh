@@ -4,6 +4,8 @@
 #         margin run 8 has in the 6 x 6 mm box) against run 1 in the 6 x 6 mm box of the full suite
 #   dt    run 1 (4.5 mm box) at dt = 2e-7 s against 1e-7 s
 #   mu_d  run 1 (4.5 mm box, dt 2e-7 s) with mu_d = 0.24 (NOTES item 4: mu_d / mu_s = 0.3) against 0.3
+#   seed  run 1 (4.5 mm box, dt 2e-7 s) in a second bed (seed 9): the bed-to-bed scatter the others are
+#         measured against
 #   v_set bulk density of the h = 5 mm bed against the settling velocity, 2 x 2 mm box, both models
 #         (and Hertz with Bo = 0 and Bo = 3200 = 400 x 8, the cohesion on the particle's own weight
 #         instead of the reduced sphere's: NOTES item 2)
@@ -44,15 +46,15 @@ printf '%s\n' \
   "bed_hertz_box2_v0.6 bed_hertz_h5.toml 0.6 2" \
   "bed_luding_box2_v0.6 bed_luding_h5.toml 0.6 2" \
   "bed_luding_box2_v1.0 bed_luding_h5.toml 1.0 2" \
-  "bed_hertz_box2_v0.3 bed_hertz_h5.toml 0.3 2" \
-  "bed_hertz_box2_v1.0 bed_hertz_h5.toml 1.0 2" \
   "bed_hertz0_box2_v0.6 bed_hertz_h5.toml 0.6 2 --set hertz.bond_number=0" \
-  "bed_hertz3200_box2_v0.6 bed_hertz_h5.toml 0.6 2 --set hertz.bond_number=3200" |
+  "bed_hertz3200_box2_v0.6 bed_hertz_h5.toml 0.6 2 --set hertz.bond_number=3200" \
+  "bed_luding_h5_box45_seed9 bed_luding_h5.toml 0.8 4.5 --set seed=9" |
   xargs -P "$JOBS" -I{} bash -c 'bed_job {}'
 # Stage 2: dosing runs (run 1, Table 4) in the 4.5 mm bed.
 printf '%s\n' \
   "run01_box45_dt1e-7 bed_luding_h5_box45 --set dt=1e-7" \
   "run01_box45_dt2e-7 bed_luding_h5_box45 --set dt=2e-7" \
-  "run01_box45_dt2e-7_mud0.24 bed_luding_h5_box45 --set dt=2e-7 --set luding.mu_d=0.24" |
+  "run01_box45_dt2e-7_mud0.24 bed_luding_h5_box45 --set dt=2e-7 --set luding.mu_d=0.24" \
+  "run01_box45_seed9_dt2e-7 bed_luding_h5_box45_seed9 --set dt=2e-7" |
   xargs -P "$JOBS" -I{} bash -c 'dose_job {}'
 echo "done: $HERE/summarize.py $WORK"

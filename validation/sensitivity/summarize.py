@@ -62,7 +62,7 @@ def run_row(path):
             "mu_d": float(mu_d), "particles": int(attr(f, "particles")), "complete": complete,
             "t_ms": t[-1] * 1e3 if len(t) else 0.0, "final_mg": mass[-1] * 1e6 if len(mass) else float("nan"),
             "bottom_mg": mass[bottom] * 1e6, "wall_min": float(attr(f, "wall_seconds", 0.0)) / 60,
-            "threads": int(attr(f, "threads", 0)),
+            "threads": int(attr(f, "threads", 0)), "seed": int(attr(f, "seed", 0)),
         }
 
 
@@ -92,25 +92,26 @@ def main(argv):
               f"{b['settle_ms']:.1f} | {b['bulk_density']:.1f} | {b['solid_fraction']:.3f} | {vs} |")
 
     print("\n## Run 1 (Table 4: 2500 cph, d 1.9 mm, cl 2.5 mm, h 5 mm; experiment 6.0 mg)\n")
-    print("| trace | box [mm] | dt [s] | mu_d | particles | complete | final mass [mg] | mass at the bottom [mg] "
-          "| wall [min] | threads |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| trace | box [mm] | bed seed | dt [s] | mu_d | particles | complete | final mass [mg] "
+          "| mass at the bottom [mg] | wall [min] | threads |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in runs:
         done = "yes" if r["complete"] else f"no (t = {r['t_ms']:.1f} ms)"
-        print(f"| {r['file']} | {r['box_mm']:.1f} | {r['dt']:.0e} | {r['mu_d']} | {r['particles']:,} | {done} | "
+        print(f"| {r['file']} | {r['box_mm']:.1f} | {r['seed']} | {r['dt']:.0e} | {r['mu_d']} | {r['particles']:,} | {done} | "
               f"{r['final_mg']:.3f} | {r['bottom_mg']:.3f} | {r['wall_min']:.1f} | {r['threads']} |")
 
-    def find(box, dt, mu_d):
+    def find(box, dt, mu_d, seed=8):
         for r in runs:
             if r["complete"] and abs(r["box_mm"] - box) < 1e-6 and abs(r["dt"] - dt) < 1e-12 \
-                    and abs(r["mu_d"] - mu_d) < 1e-9:
+                    and abs(r["mu_d"] - mu_d) < 1e-9 and r["seed"] == seed:
                 return r
         return None
 
     print("\n## Differences\n")
     for what, a, b in [("box 4.5 mm vs 6 mm (dt 1e-7, mu_d 0.3)", (4.5, 1e-7, 0.3), (6.0, 1e-7, 0.3)),
                        ("dt 2e-7 vs 1e-7 (box 4.5 mm, mu_d 0.3)", (4.5, 2e-7, 0.3), (4.5, 1e-7, 0.3)),
-                       ("mu_d 0.24 vs 0.3 (box 4.5 mm, dt 2e-7)", (4.5, 2e-7, 0.24), (4.5, 2e-7, 0.3))]:
+                       ("mu_d 0.24 vs 0.3 (box 4.5 mm, dt 2e-7)", (4.5, 2e-7, 0.24), (4.5, 2e-7, 0.3)),
+                       ("bed seed 9 vs 8 (box 4.5 mm, dt 2e-7, mu_d 0.3)", (4.5, 2e-7, 0.3, 9), (4.5, 2e-7, 0.3))]:
         ra, rb = find(*a), find(*b)
         if ra and rb:
             print(f"- {what}: {ra['final_mg']:.3f} vs {rb['final_mg']:.3f} mg, "
