@@ -7,6 +7,7 @@
 #   seed  run 1 (4.5 mm box, dt 2e-7 s) in a second bed (seed 9): the bed-to-bed scatter the others are
 #         measured against
 #   v_set bulk density of the h = 5 mm bed against the settling velocity, 2 x 2 mm box, both models
+#         (Luding 0.4-1.0, Hertz 0.3-1.0 m/s), and with a dilute insertion (solid fraction 0.1, not 0.33)
 #         (and Hertz with Bo = 0 and Bo = 3200 = 400 x 8, the cohesion on the particle's own weight
 #         instead of the reduced sphere's: NOTES item 2)
 # Usage: validation/sensitivity/run.sh [WORK]   (WORK default /work/runs/sens; env DOSATOR, JOBS=2)
@@ -48,7 +49,13 @@ printf '%s\n' \
   "bed_luding_box2_v1.0 bed_luding_h5.toml 1.0 2" \
   "bed_hertz0_box2_v0.6 bed_hertz_h5.toml 0.6 2 --set hertz.bond_number=0" \
   "bed_hertz3200_box2_v0.6 bed_hertz_h5.toml 0.6 2 --set hertz.bond_number=3200" \
-  "bed_luding_h5_box45_seed9 bed_luding_h5.toml 0.8 4.5 --set seed=9" |
+  "bed_luding_h5_box45_seed9 bed_luding_h5.toml 0.8 4.5 --set seed=9" \
+  "bed_luding_box2_v0.4 bed_luding_h5.toml 0.4 2" \
+  "bed_hertz_box2_v1.0 bed_hertz_h5.toml 1.0 2" \
+  "bed_hertz_box2_v0.3 bed_hertz_h5.toml 0.3 2" \
+  "bed_hertz_box2_v0.6_ins0.1 bed_hertz_h5.toml 0.6 2 --set bed.insertion_solid_fraction=0.1" \
+  "bed_luding_box2_v0.6_ins0.1 bed_luding_h5.toml 0.6 2 --set bed.insertion_solid_fraction=0.1" \
+  "bed_luding_box2_v1.0_ins0.1 bed_luding_h5.toml 1.0 2 --set bed.insertion_solid_fraction=0.1" |
   xargs -P "$JOBS" -I{} bash -c 'bed_job {}'
 # Stage 2: dosing runs (run 1, Table 4) in the 4.5 mm bed.
 printf '%s\n' \

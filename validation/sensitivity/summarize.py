@@ -38,8 +38,11 @@ def bed_row(path):
         model = attr(f, "model")
         bo = sets.get("hertz.bond_number")
         label = model + (f" (Bo = {bo})" if bo is not None else "")
+        insertion = sets.get("bed.insertion_solid_fraction",
+                             (re.findall(r"^insertion_solid_fraction\s*=\s*(\S+)", cfg, re.M) or ["0.33"])[-1])
         return {
             "file": os.path.basename(path), "model": label, "v_set": float(attr(f, "settling_velocity")),
+            "insertion": float(insertion),
             "box_mm": float(attr(f, "box_x")) * 1e3, "particles": int(f["particles"].attrs["count"]),
             "bulk_density": float(attr(f, "bulk_density")), "solid_fraction": float(attr(f, "solid_fraction")),
             "settle_ms": float(attr(f, "time")) * 1e3,
@@ -81,14 +84,14 @@ def main(argv):
             if not p.endswith(".checkpoint.h5")]
 
     print("## Bulk density of the h = 5 mm bed\n")
-    print("| bed | model | v_set [m/s] | box [mm] | particles | settled after [ms] | bulk density [kg/m^3] "
-          "| solid fraction | vs thesis |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    for b in sorted(beds, key=lambda b: (b["model"], b["v_set"], b["box_mm"])):
+    print("| bed | model | v_set [m/s] | insertion solid fraction | box [mm] | particles | settled after [ms] "
+          "| bulk density [kg/m^3] | solid fraction | vs thesis |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for b in sorted(beds, key=lambda b: (b["model"], b["insertion"], b["v_set"], b["box_mm"])):
         ref = THESIS_DENSITY.get(b["model"])
         vs = f"{100 * (b['bulk_density'] / ref[1] - 1):+.1f} % (thesis {ref[1]} at {ref[0]})" \
             if ref and abs(ref[0] - b["v_set"]) < 1e-9 else ""
-        print(f"| {b['file']} | {b['model']} | {b['v_set']:.1f} | {b['box_mm']:.1f} | {b['particles']:,} | "
+        print(f"| {b['file']} | {b['model']} | {b['v_set']:.1f} | {b['insertion']:.2f} | {b['box_mm']:.1f} | {b['particles']:,} | "
               f"{b['settle_ms']:.1f} | {b['bulk_density']:.1f} | {b['solid_fraction']:.3f} | {vs} |")
 
     print("\n## Run 1 (Table 4: 2500 cph, d 1.9 mm, cl 2.5 mm, h 5 mm; experiment 6.0 mg)\n")
@@ -126,9 +129,14 @@ def main(argv):
         fig, ax = plt.subplots(figsize=(6, 4))
         models = sorted({b["model"] for b in beds}, key=lambda m: (not m.startswith("luding"), m))
         for model, marker in zip(models, "osv^D<>"):
-            pts = sorted((b["v_set"], b["bulk_density"]) for b in beds if b["model"] == model and b["box_mm"] < 3)
+            pts = sorted((b["v_set"], b["bulk_density"]) for b in beds
+                         if b["model"] == model and b["box_mm"] < 3 and b["insertion"] > 0.3)
             if pts:
                 ax.plot(*zip(*pts), marker=marker, label=f"{model}, 2 x 2 mm box")
+            dilute = sorted((b["v_set"], b["bulk_density"]) for b in beds
+                            if b["model"] == model and b["insertion"] < 0.3)
+            if dilute:
+                ax.plot(*zip(*dilute), marker=marker, ls=":", label=f"{model}, inserted at solid fraction 0.1")
             big = [(b["v_set"], b["bulk_density"]) for b in beds if b["model"] == model and b["box_mm"] > 5]
             if big:
                 ax.plot(*zip(*big), marker=marker, ls="none", mfc="none", ms=10, label=f"{model}, 6 x 6 mm box")
