@@ -17,4 +17,9 @@ if(DOSATOR_CI_REFERENCES)
   add_test(NAME validation.ci
            COMMAND dosator validate --suite ci --jobs 2 --threads 1 --work ${CMAKE_CURRENT_BINARY_DIR}/ci)
   set_tests_properties(validation.ci PROPERTIES LABELS validation TIMEOUT 1800 PROCESSORS 2)
+  # The gate has teeth: ci run 1 with k1 changed by 1e-6 (relative) must fail against its reference.
+  add_test(NAME validation.ci_catches_change
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/gate_catches_change.sh $<TARGET_FILE:dosator>
+                   ${CMAKE_CURRENT_BINARY_DIR}/ci-changed)
+  set_tests_properties(validation.ci_catches_change PROPERTIES LABELS validation TIMEOUT 600)
 endif()
