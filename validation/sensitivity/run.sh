@@ -1,13 +1,13 @@
 #!/bin/bash
 # Sensitivity studies of the full-scale validation (issue 5; validation/sensitivity/README.md):
-#   box   run 1 in a 4.5 x 4.5 mm box (1 mm between the outer tube wall and the periodic boundary, the
+#   box   run 1 in a 3.5 x 3.5 and a 4.5 x 4.5 mm box (1 mm between the outer tube wall and the periodic boundary, the
 #         margin run 8 has in the 6 x 6 mm box) against run 1 in the 6 x 6 mm box of the full suite
 #   dt    run 1 (4.5 mm box) at dt = 2e-7 s against 1e-7 s
 #   mu_d  run 1 (4.5 mm box, dt 2e-7 s) with mu_d = 0.24 (NOTES item 4: mu_d / mu_s = 0.3) against 0.3
 #   seed  run 1 (4.5 mm box, dt 2e-7 s) in a second bed (seed 9): the bed-to-bed scatter the others are
 #         measured against
 #   v_set bulk density of the h = 5 mm bed against the settling velocity, 2 x 2 mm box, both models
-#         (Luding 0.4-1.0, Hertz 0.3-1.0 m/s), and with a dilute insertion (solid fraction 0.1, not 0.33)
+#         (Luding 0.4-1.0, Hertz 0.3-1.0 m/s)
 #         (and Hertz with Bo = 0 and Bo = 3200 = 400 x 8, the cohesion on the particle's own weight
 #         instead of the reduced sphere's: NOTES item 2)
 # Usage: validation/sensitivity/run.sh [WORK]   (WORK default /work/runs/sens; env DOSATOR, JOBS=2)
@@ -53,15 +53,14 @@ printf '%s\n' \
   "bed_luding_box2_v0.4 bed_luding_h5.toml 0.4 2" \
   "bed_hertz_box2_v1.0 bed_hertz_h5.toml 1.0 2" \
   "bed_hertz_box2_v0.3 bed_hertz_h5.toml 0.3 2" \
-  "bed_hertz_box2_v0.6_ins0.1 bed_hertz_h5.toml 0.6 2 --set bed.insertion_solid_fraction=0.1" \
-  "bed_luding_box2_v0.6_ins0.1 bed_luding_h5.toml 0.6 2 --set bed.insertion_solid_fraction=0.1" \
-  "bed_luding_box2_v1.0_ins0.1 bed_luding_h5.toml 1.0 2 --set bed.insertion_solid_fraction=0.1" |
+  "bed_luding_h5_box35 bed_luding_h5.toml 0.8 3.5" |
   xargs -P "$JOBS" -I{} bash -c 'bed_job {}'
 # Stage 2: dosing runs (run 1, Table 4) in the 4.5 mm bed.
 printf '%s\n' \
   "run01_box45_dt1e-7 bed_luding_h5_box45 --set dt=1e-7" \
   "run01_box45_dt2e-7 bed_luding_h5_box45 --set dt=2e-7" \
   "run01_box45_dt2e-7_mud0.24 bed_luding_h5_box45 --set dt=2e-7 --set luding.mu_d=0.24" \
-  "run01_box45_seed9_dt2e-7 bed_luding_h5_box45_seed9 --set dt=2e-7" |
+  "run01_box45_seed9_dt2e-7 bed_luding_h5_box45_seed9 --set dt=2e-7" \
+  "run01_box35_dt2e-7 bed_luding_h5_box35 --set dt=2e-7" |
   xargs -P "$JOBS" -I{} bash -c 'dose_job {}'
 echo "done: $HERE/summarize.py $WORK"

@@ -9,6 +9,7 @@ bulk density per bed (model, v_set, box) and final (dosed) mass per run with the
 ask about. --plot writes bulk density over v_set for both models. Needs h5py (python3-h5py).
 """
 import glob
+import math
 import os
 import re
 import sys
@@ -66,6 +67,9 @@ def run_row(path):
             "t_ms": t[-1] * 1e3 if len(t) else 0.0, "final_mg": mass[-1] * 1e6 if len(mass) else float("nan"),
             "bottom_mg": mass[bottom] * 1e6, "wall_min": float(attr(f, "wall_seconds", 0.0)) / 60,
             "threads": int(attr(f, "threads", 0)), "seed": int(attr(f, "seed", 0)),
+            # cross-section of the tube (outer wall) over the box area: the share of the bed it displaces
+            "tube_share": math.pi * (0.5 * float(attr(f, "inner_diameter")) + float(attr(f, "wall_thickness"))) ** 2
+            / (float(attr(f, "box_x")) * float(attr(f, "box_y"))),
         }
 
 
@@ -95,12 +99,12 @@ def main(argv):
               f"{b['settle_ms']:.1f} | {b['bulk_density']:.1f} | {b['solid_fraction']:.3f} | {vs} |")
 
     print("\n## Run 1 (Table 4: 2500 cph, d 1.9 mm, cl 2.5 mm, h 5 mm; experiment 6.0 mg)\n")
-    print("| trace | box [mm] | bed seed | dt [s] | mu_d | particles | complete | final mass [mg] "
-          "| mass at the bottom [mg] | wall [min] | threads |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| trace | box [mm] | tube / box area | bed seed | dt [s] | mu_d | particles | complete "
+          "| final mass [mg] | mass at the bottom [mg] | wall [min] | threads |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in runs:
         done = "yes" if r["complete"] else f"no (t = {r['t_ms']:.1f} ms)"
-        print(f"| {r['file']} | {r['box_mm']:.1f} | {r['seed']} | {r['dt']:.0e} | {r['mu_d']} | {r['particles']:,} | {done} | "
+        print(f"| {r['file']} | {r['box_mm']:.1f} | {r['tube_share']:.3f} | {r['seed']} | {r['dt']:.0e} | {r['mu_d']} | {r['particles']:,} | {done} | "
               f"{r['final_mg']:.3f} | {r['bottom_mg']:.3f} | {r['wall_min']:.1f} | {r['threads']} |")
 
     def find(box, dt, mu_d, seed=8):
@@ -114,11 +118,13 @@ def main(argv):
     for what, a, b in [("box 4.5 mm vs 6 mm (dt 1e-7, mu_d 0.3)", (4.5, 1e-7, 0.3), (6.0, 1e-7, 0.3)),
                        ("dt 2e-7 vs 1e-7 (box 4.5 mm, mu_d 0.3)", (4.5, 2e-7, 0.3), (4.5, 1e-7, 0.3)),
                        ("mu_d 0.24 vs 0.3 (box 4.5 mm, dt 2e-7)", (4.5, 2e-7, 0.24), (4.5, 2e-7, 0.3)),
-                       ("bed seed 9 vs 8 (box 4.5 mm, dt 2e-7, mu_d 0.3)", (4.5, 2e-7, 0.3, 9), (4.5, 2e-7, 0.3))]:
+                       ("bed seed 9 vs 8 (box 4.5 mm, dt 2e-7, mu_d 0.3)", (4.5, 2e-7, 0.3, 9), (4.5, 2e-7, 0.3)),
+                       ("box 3.5 mm vs 4.5 mm (dt 2e-7, mu_d 0.3)", (3.5, 2e-7, 0.3), (4.5, 2e-7, 0.3))]:
         ra, rb = find(*a), find(*b)
         if ra and rb:
-            print(f"- {what}: {ra['final_mg']:.3f} vs {rb['final_mg']:.3f} mg, "
-                  f"{100 * (ra['final_mg'] / rb['final_mg'] - 1):+.2f} %")
+            print(f"- {what}: final {ra['final_mg']:.3f} vs {rb['final_mg']:.3f} mg, "
+                  f"{100 * (ra['final_mg'] / rb['final_mg'] - 1):+.2f} %; at the bottom {ra['bottom_mg']:.3f} vs "
+                  f"{rb['bottom_mg']:.3f} mg, {100 * (ra['bottom_mg'] / rb['bottom_mg'] - 1):+.2f} %")
         else:
             print(f"- {what}: not (yet) available")
 
@@ -126,27 +132,33 @@ def main(argv):
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(6, 4))
+        fig, ax = plt.subplots(figsize=(8.5, 4))
         models = sorted({b["model"] for b in beds}, key=lambda m: (not m.startswith("luding"), m))
         for model, marker in zip(models, "osv^D<>"):
             pts = sorted((b["v_set"], b["bulk_density"]) for b in beds
                          if b["model"] == model and b["box_mm"] < 3 and b["insertion"] > 0.3)
+            color = None
             if pts:
-                ax.plot(*zip(*pts), marker=marker, label=f"{model}, 2 x 2 mm box")
+                (line,) = ax.plot(*zip(*pts), marker=marker, label=f"{model}, 2 x 2 mm box")
+                color = line.get_color()
             dilute = sorted((b["v_set"], b["bulk_density"]) for b in beds
                             if b["model"] == model and b["insertion"] < 0.3)
             if dilute:
-                ax.plot(*zip(*dilute), marker=marker, ls=":", label=f"{model}, inserted at solid fraction 0.1")
-            big = [(b["v_set"], b["bulk_density"]) for b in beds if b["model"] == model and b["box_mm"] > 5]
+                ax.plot(*zip(*dilute), marker=marker, ls=":", color=color,
+                        label=f"{model}, inserted at solid fraction 0.1")
+            big = [(b["v_set"], b["bulk_density"]) for b in beds if b["model"] == model and b["box_mm"] > 4]
             if big:
-                ax.plot(*zip(*big), marker=marker, ls="none", mfc="none", ms=10, label=f"{model}, 6 x 6 mm box")
+                ax.plot(*zip(*big), marker=marker, ls="none", mfc="none", ms=11, color=color,
+                        label=f"{model}, 4.5 and 6 mm boxes")
+        # Thesis Section 4.5 / Fig. 22 (Luding): 790 -> 832 kg/m^3 for v_set 0.6 -> 1.0 m/s.
+        ax.plot([0.6, 1.0], [790.0, 832.0], "k--", lw=1, label="thesis Fig. 22 (Luding), end points")
         for model, (v, rho) in THESIS_DENSITY.items():
             ax.plot([v], [rho], "k*", ms=10)
             ax.annotate(f"thesis {model}", (v, rho), textcoords="offset points", xytext=(6, -10), fontsize=8)
         ax.set_xlabel("settling velocity v_set [m/s]")
         ax.set_ylabel("bulk density [kg/m^3]")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
         fig.tight_layout()
         tmp = plot + ".tmp.png"
         fig.savefig(tmp, dpi=120)
