@@ -127,34 +127,19 @@ void Simulation::step() {
   // Velocity Verlet, kick-drift-kick (as LIGGGHTS' fix nve/sphere). Velocity-dependent forces (damping,
   // drag) are evaluated with the half-step velocity; the tangential spring increment v_t dt with it is
   // the exact midpoint displacement.
-  //
-  // The same loop also starts the next force evaluation (drag term, zero torque: what compute_forces
-  // would write first) and checks the neighbour list's skin (NeighbourList::needs_rebuild), so that a
-  // step passes over the particle arrays and forks the threads twice fewer. Same operations, same bits.
-  const double drag = settings_.drag_rate;
-  const std::vector<Vec3>& at_build = list_.position_at_build;
-  const bool list_matches = at_build.size() == n && list_.row_start.size() == n + 1;
-  const double limit2 = 0.25 * list_.skin * list_.skin;
-  bool moved = !list_matches;
-#pragma omp parallel for schedule(static) reduction(|| : moved)
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const double im = p.inverse_mass[i];
     const Vec3 acc = im * p.force[i] + (im > 0.0 ? g : Vec3{});
     p.velocity[i] += half * acc;
     p.angular_velocity[i] += (half * p.inverse_inertia[i]) * p.torque[i];
     p.position[i] += dt * p.velocity[i];
-    p.force[i] = (-drag * p.mass[i]) * p.velocity[i];
-    p.torque[i] = {};
-    if (list_matches) {
-      const Vec3 d = p.position[i] - at_build[i];
-      moved = moved || dot(d, d) > limit2;
-    }
   }
   ++steps_;
   time_ = static_cast<double>(steps_) * dt; // no drift from summing dt
   for (auto& w : walls_) w->move_to(time_);
-  if (moved) rebuild();
-  compute_forces(dt, /*started=*/true);
+  if (list_.needs_rebuild(p)) rebuild();
+  compute_forces(dt);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const double im = p.inverse_mass[i];
@@ -164,16 +149,14 @@ void Simulation::step() {
   }
 }
 
-void Simulation::compute_forces(double spring_dt, bool started) {
+void Simulation::compute_forces(double spring_dt) {
   Particles& p = particles_;
   const std::size_t n = p.size();
   const double drag = settings_.drag_rate;
-  if (!started) {
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      p.force[i] = (-drag * p.mass[i]) * p.velocity[i];
-      p.torque[i] = {};
-    }
+  for (std::size_t i = 0; i < n; ++i) {
+    p.force[i] = (-drag * p.mass[i]) * p.velocity[i];
+    p.torque[i] = {};
   }
   if (settings_.model == ContactModelKind::hertz) {
     pair_forces<HertzLaw>(hertz_pairs_, spring_dt);

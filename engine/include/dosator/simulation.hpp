@@ -95,8 +95,7 @@ public:
 private:
   void rebuild();
   // spring_dt: the time over which the tangential springs advance (dt in a step, 0 when only re-evaluating).
-  // started: force and torque already hold the drag term and zero (step() writes them in its drift loop).
-  void compute_forces(double spring_dt, bool started = false);
+  void compute_forces(double spring_dt);
   template <class Law>
   void pair_forces(const std::vector<typename Law::Parameters>& table, double dt);
   template <class Law>
