@@ -164,8 +164,8 @@ void BM_PairLoop(benchmark::State& state) {
   state.counters["contacts/particle"] = static_cast<double>(touching) / dn;
 }
 
-// The law over the touching pairs of the packing; their kinematics computed once as
-// Simulation::pair_forces does (minimum image, unit normal from j to i, Eq. 2, 7, 8).
+// The law over the touching pairs of the packing; their kinematics computed once with pair_kinematics,
+// as Simulation::pair_forces does.
 template <ContactModelKind Model>
 void BM_ContactLaw(benchmark::State& state) {
   using Law = std::conditional_t<Model == ContactModelKind::hertz, HertzLaw, LudingLaw>;
@@ -183,16 +183,10 @@ void BM_ContactLaw(benchmark::State& state) {
       const Vec3 d = minimum_image(p.position[i] - p.position[j], half, full);
       const double sum_r = p.radius[i] + p.radius[j], dist = norm(d);
       if (dist >= sum_r) continue;
-      PairKinematics k;
-      k.normal = (1.0 / dist) * d;
-      k.overlap = sum_r - dist;
-      k.effective_radius = p.radius[i] * p.radius[j] / sum_r;
-      k.effective_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
       // A spread of relative velocities (the packing is at rest): both slip states and load branches occur.
       const double u = 0.01 * static_cast<double>(kin.size() % 7) - 0.03;
-      k.relative_velocity = contact_relative_velocity(Vec3{u, -u, 0.5 * u}, Vec3{}, p.radius[i], Vec3{},
-                                                      Vec3{}, p.radius[j], k.normal);
-      kin.push_back(k);
+      kin.push_back(pair_kinematics(d, dist, p.radius[i], p.radius[j], p.mass[i], p.mass[j], Vec3{u, -u, 0.5 * u},
+                                    Vec3{}, Vec3{}, Vec3{}));
     }
   const Material material{};
   typename Law::Parameters table;
@@ -237,15 +231,8 @@ void BM_PairGeometry(benchmark::State& state) {
         const double dist2 = dot(d, d);
         if (dist2 >= sum_r * sum_r) continue;
         ++touching;
-        const double dist = std::sqrt(dist2);
-        PairKinematics k;
-        k.normal = (1.0 / dist) * d;
-        k.overlap = sum_r - dist;
-        k.effective_radius = ri * rj / sum_r;
-        const double mj = p.mass[j];
-        k.effective_mass = mi * mj / (mi + mj);
-        k.relative_velocity =
-            contact_relative_velocity(vi, wi, ri, p.velocity[j], p.angular_velocity[j], rj, k.normal);
+        const PairKinematics k = pair_kinematics(d, std::sqrt(dist2), ri, rj, mi, p.mass[j], vi, wi, p.velocity[j],
+                                                 p.angular_velocity[j]);
         const Vec3 f = (k.overlap * k.effective_radius * k.effective_mass) * k.normal + k.relative_velocity;
         if (scatter) {
           fi += f;

@@ -201,15 +201,8 @@ void Simulation::pair_forces(const std::vector<typename Law::Parameters>& table,
             continue;
           }
           ++touching;
-          const double dist = std::sqrt(dist2);
-          PairKinematics k;
-          k.normal = (1.0 / dist) * d;
-          k.overlap = sum_r - dist;
-          k.effective_radius = ri * rj / sum_r;
-          const double mj = p.mass[j];
-          k.effective_mass = mi * mj / (mi + mj);
-          k.relative_velocity =
-              contact_relative_velocity(vi, wi, ri, p.velocity[j], p.angular_velocity[j], rj, k.normal);
+          const PairKinematics k = pair_kinematics(d, std::sqrt(dist2), ri, rj, mi, p.mass[j], vi, wi,
+                                                   p.velocity[j], p.angular_velocity[j]);
           const ContactForce c = Law::evaluate(k, table[row_material + p.material[j]], h, dt);
           const Vec3 lever = cross(k.normal, c.tangential); // torque_i = -r_i n x F_t, torque_j = -r_j n x F_t
           fi += c.force;

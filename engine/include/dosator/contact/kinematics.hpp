@@ -40,4 +40,17 @@ inline Vec3 contact_relative_velocity(const Vec3& v_i, const Vec3& w_i, double a
   return v_i - v_j - cross(a_i * w_i + a_j * w_j, n);
 }
 
+// Kinematics of particle i against particle j from their separation d = x_i - x_j (minimum image) and its
+// length dist (Eq. 2, 7, 8): the one definition the pair loop and the benchmarks use.
+inline PairKinematics pair_kinematics(const Vec3& d, double dist, double r_i, double r_j, double m_i, double m_j,
+                                      const Vec3& v_i, const Vec3& w_i, const Vec3& v_j, const Vec3& w_j) {
+  PairKinematics k;
+  k.normal = (1.0 / dist) * d;
+  k.overlap = (r_i + r_j) - dist;
+  k.effective_radius = r_i * r_j / (r_i + r_j);
+  k.effective_mass = m_i * m_j / (m_i + m_j);
+  k.relative_velocity = contact_relative_velocity(v_i, w_i, r_i, v_j, w_j, r_j, k.normal);
+  return k;
+}
+
 } // namespace dosator
