@@ -12,7 +12,7 @@
 #         instead of the reduced sphere's: NOTES item 2)
 # Usage: validation/sensitivity/run.sh [WORK]   (WORK default /work/runs/sens; env DOSATOR, JOBS=2)
 # Every job is skipped when its output is complete and resumed from its checkpoint when interrupted;
-# `validation/sensitivity/summarize.py WORK` tabulates the results. Cost on 2 cores: ~3 h (1 thread per job).
+# `validation/sensitivity/summarize.py WORK` tabulates the results. Cost on 2 cores: ~2 h (1 thread per job, 2 jobs; measured 2026-12-14).
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
 FULL=$HERE/../runs/full
