@@ -287,36 +287,17 @@ void step_args(benchmark::internal::Benchmark* b) {
   b->Unit(benchmark::kMillisecond)->UseRealTime();
 }
 
+// The serial benchmarks: one argument N, milliseconds, wall time.
+void serial_args(benchmark::internal::Benchmark* b) { b->ArgName("N")->Unit(benchmark::kMillisecond)->UseRealTime(); }
+
 } // namespace
 
 BENCHMARK(BM_Step<ContactModelKind::hertz>)->Apply(step_args)->Name("BM_Step/hertz");
 BENCHMARK(BM_Step<ContactModelKind::luding>)->Apply(step_args)->Name("BM_Step/luding");
-BENCHMARK(BM_PairLoop<ContactModelKind::hertz>)
-    ->Name("BM_PairLoop/hertz")
-    ->ArgName("N")
-    ->Arg(10000)
-    ->Arg(100000)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_PairLoop<ContactModelKind::luding>)
-    ->Name("BM_PairLoop/luding")
-    ->ArgName("N")
-    ->Arg(10000)
-    ->Arg(100000)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_ContactLaw<ContactModelKind::hertz>)
-    ->Name("BM_ContactLaw/hertz")
-    ->ArgName("N")
-    ->Arg(100000)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_ContactLaw<ContactModelKind::luding>)
-    ->Name("BM_ContactLaw/luding")
-    ->ArgName("N")
-    ->Arg(100000)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_PairLoop<ContactModelKind::hertz>)->Name("BM_PairLoop/hertz")->Apply(serial_args)->Arg(10000)->Arg(100000);
+BENCHMARK(BM_PairLoop<ContactModelKind::luding>)->Name("BM_PairLoop/luding")->Apply(serial_args)->Arg(10000)->Arg(100000);
+BENCHMARK(BM_ContactLaw<ContactModelKind::hertz>)->Name("BM_ContactLaw/hertz")->Apply(serial_args)->Arg(100000);
+BENCHMARK(BM_ContactLaw<ContactModelKind::luding>)->Name("BM_ContactLaw/luding")->Apply(serial_args)->Arg(100000);
 BENCHMARK(BM_PairGeometry)
     ->ArgNames({"N", "scatter"})
     ->ArgsProduct({{100000}, {0, 1}})
