@@ -7,8 +7,8 @@
 #
 # Needs build/engine/dosator (ci/build.sh) and the Debian packages liggghts and openmpi-bin; installs nothing.
 # Beds: --luding-bed / --hertz-bed (or LUDING_BED / HERTZ_BED), else WORK/bed_<model>.h5, built when missing
-# from validation/runs/full/bed_<model>_h5.toml (the thesis-scale 6 x 6 mm bed, h = 5 mm: about 20 minutes
-# each on 2 cores).
+# from validation/runs/full/bed_<model>_h5_box8.toml in a 6 x 6 mm box (the thesis-scale h = 5 mm bed of
+# 42,124 Luding particles that every comparison in bench/RESULTS.md used: about 20 minutes each on 2 cores).
 #
 # Both codes start from the same state: the bed is exported as a LIGGGHTS data file and imported back, so
 # dosator steps exactly the positions, radii and velocities LIGGGHTS reads, without contact history (a data
@@ -192,12 +192,12 @@ for m in $models; do
   mkdir -p "$dir"
   bed=$luding_bed
   [[ $m == hertz ]] && bed=$hertz_bed
-  toml=$root/validation/runs/full/bed_${m}_h5.toml
+  toml=$root/validation/runs/full/bed_${m}_h5_box8.toml
   if [[ -z $bed ]]; then
     bed=$work/bed_$m.h5
     if [[ ! -f $bed ]]; then
       echo "== $m: building the bed $bed from $toml (about 20 minutes on 2 cores)"
-      "$dosator" bed "$toml" --out "$bed" --quiet
+      "$dosator" bed "$toml" --out "$bed" --quiet --set box.size_x=6e-3 --set box.size_y=6e-3
     fi
   fi
   [[ -f $bed ]] || { echo "compare_liggghts: bed '$bed' not found" >&2; exit 1; }

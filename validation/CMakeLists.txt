@@ -9,6 +9,14 @@ target_link_libraries(validation_unit_tests PRIVATE dosator_engine dosator_warni
 target_compile_definitions(validation_unit_tests PRIVATE DOSATOR_VALIDATION_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(validation_unit_tests TEST_PREFIX "validation_unit." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# The committed run configurations are what validation/generate_runs.py writes (edit the script, not them).
+find_program(DOSATOR_PYTHON3 python3)
+if(DOSATOR_PYTHON3)
+  add_test(NAME validation.generated_up_to_date
+           COMMAND ${DOSATOR_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/generate_runs.py --check)
+  set_tests_properties(validation.generated_up_to_date PROPERTIES LABELS validation TIMEOUT 60)
+endif()
+
 # The regression gate (label validation): the 12 Luding runs of the ci suite against the committed
 # references, two jobs. Registered only once references exist (the lead generates them on a quiet machine
 # with `dosator validate --suite ci --update-reference --jobs 2`); until then the label is empty.
@@ -22,4 +30,9 @@ if(DOSATOR_CI_REFERENCES)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/gate_catches_change.sh $<TARGET_FILE:dosator>
                    ${CMAKE_CURRENT_BINARY_DIR}/ci-changed)
   set_tests_properties(validation.ci_catches_change PROPERTIES LABELS validation TIMEOUT 600)
+  # The Table 4 report (what `--suite full` writes) from ci run 1: rows, mean |dev|, bed and trace tables.
+  add_test(NAME validation.report
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/report_from_ci.sh $<TARGET_FILE:dosator>
+                   ${CMAKE_CURRENT_BINARY_DIR}/ci-report)
+  set_tests_properties(validation.report PROPERTIES LABELS validation TIMEOUT 600)
 endif()

@@ -664,7 +664,6 @@ Trace as_reference(Trace t, const std::string& bed_name) {
   return t;
 }
 
-
 // True if `output` (a bed or trace file) exists and was written from this configuration (same keys and
 // values, comments and number layout aside: same_configuration).
 bool written_from(const fs::path& output, const std::string& config) {
@@ -684,7 +683,7 @@ bool complete_trace(const fs::path& trace) {
 struct BedInfo {
   bool have = false;
   std::size_t particles = 0;
-  double bulk_density = 0, solid_fraction = 0, height = 0, settling_velocity = 0;
+  double bulk_density = 0, solid_fraction = 0, height = 0, settling_velocity = 0, box_x = 0, box_y = 0;
 };
 
 BedInfo bed_info(const fs::path& bed) {
@@ -698,22 +697,25 @@ BedInfo bed_info(const fs::path& bed) {
   b.solid_fraction = numbers["solid_fraction"];
   b.height = numbers["bed_height"];
   b.settling_velocity = numbers["settling_velocity"];
+  b.box_x = numbers["box_x"];
+  b.box_y = numbers["box_y"];
   return b;
 }
 
 std::string bed_table(const Suite& suite, const std::vector<std::string>& names, const fs::path& bed_dir) {
   std::ostringstream o;
-  o << "| bed | h [mm] | v_set [m/s] | particles | bulk density [kg/m^3] | solid fraction |\n"
-       "|---|---:|---:|---:|---:|---:|\n";
+  o << "| bed | box [mm] | h [mm] | v_set [m/s] | particles | bulk density [kg/m^3] | solid fraction |\n"
+       "|---|---:|---:|---:|---:|---:|---:|\n";
   for (const std::string& n : names) {
     (void)suite.bed(n);
     const BedInfo b = bed_info(bed_dir / (n + ".h5"));
     if (!b.have) {
-      o << "| " << n << " | - | - | - | - | - |\n";
+      o << "| " << n << " | - | - | - | - | - | - |\n";
       continue;
     }
-    o << strprintf("| %s | %g | %g | %zu | %.1f | %.4f |\n", n.c_str(), b.height * 1e3, b.settling_velocity,
-                   b.particles, b.bulk_density, b.solid_fraction);
+    o << strprintf("| %s | %g x %g | %g | %g | %zu | %.1f | %.4f |\n", n.c_str(), b.box_x * 1e3,
+                   b.box_y * 1e3, b.height * 1e3, b.settling_velocity, b.particles, b.bulk_density,
+                   b.solid_fraction);
   }
   return o.str();
 }
@@ -751,12 +753,12 @@ int write_full_report(const Suite& suite, const ValidateOptions& o, const fs::pa
         return it == tr.text_attributes.end() ? std::string("-") : it->second;
       };
       const double wall = number("wall_seconds");
-      traces_md << strprintf("| %s | %.0f | %.0f | %g | %.4f | %s | %s | %s | %s |\n", e.name.c_str(),
-                             number("particles"), number("steps"), number("dt"), m.back() * 1e6,
-                             std::isnan(wall) ? "-" : strprintf("%.1f", wall / 60).c_str(),
-                             std::isnan(number("threads")) ? "-"
-                                                           : strprintf("%.0f", number("threads")).c_str(),
-                             text("machine").c_str(), text("program_version").c_str());
+      traces_md << strprintf(
+          "| %s | %g x %g | %.0f | %.0f | %g | %.4f | %s | %s | %s | %s |\n", e.name.c_str(),
+          number("box_x") * 1e3, number("box_y") * 1e3, number("particles"), number("steps"), number("dt"),
+          m.back() * 1e6, std::isnan(wall) ? "-" : strprintf("%.1f", wall / 60).c_str(),
+          std::isnan(number("threads")) ? "-" : strprintf("%.0f", number("threads")).c_str(),
+          text("machine").c_str(), text("program_version").c_str());
     }
     if (!plots.empty()) per_run_plots.emplace_back(strprintf("run%02d", t.run), plots);
     rows.push_back(row);
@@ -803,9 +805,10 @@ int write_full_report(const Suite& suite, const ValidateOptions& o, const fs::pa
         << "\nThesis (3.2.3): Luding 819.1 kg/m^3 at v_set = 0.8 m/s, "
         << "Hertz 807.6 kg/m^3 at v_set = 0.6 m/s.\n\n## Traces\n\nCost per run: wall time over all "
            "resumed segments (- where the trace does not record it), OpenMP threads, machine, program.\n\n"
-           "| run | particles | steps | dt [s] | final mass [mg] | wall [min] | threads | machine | version "
-           "|\n"
-        << "|---|---:|---:|---:|---:|---:|---:|---|---|\n"
+           "| run | box [mm] | particles | steps | dt [s] | final mass [mg] | wall [min] | threads | machine "
+           "| "
+           "version |\n"
+        << "|---|---:|---:|---:|---:|---:|---:|---:|---|---|\n"
         << traces_md.str() << "\n## Plots\n\nrho_rel and piston pressure over z_rel "
         << "(dipping solid, withdrawal dashed) and the chamber mass over time.\n\n"
         << plots_md.str() << "\n";
@@ -878,7 +881,8 @@ int run_validation(const ValidateOptions& o) {
     }
     const bool bed_reused = tasks[t.dependency].state == TaskState::reused;
     const fs::path checkpoint = t.output.string() + ".checkpoint.h5";
-    const bool same_config = reuse && bed_reused && written_from(t.output, configuration_text(e.config, o.sets));
+    const bool same_config =
+        reuse && bed_reused && written_from(t.output, configuration_text(e.config, o.sets));
     if (same_config && complete_trace(t.output))
       t.state = TaskState::reused;
     else if (same_config && fs::exists(checkpoint))

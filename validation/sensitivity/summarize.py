@@ -4,7 +4,8 @@
 Usage: validation/sensitivity/summarize.py WORK [--full FULL_WORK] [--plot PNG]
 
 Reads every finished bed (bed_*.h5) and dosing trace (run*.h5 with a .done marker or complete steps) in
-WORK, and the full-suite beds/traces in FULL_WORK (default /work/runs/full), and prints Markdown tables:
+WORK, and the full suite's h = 5 mm beds and runs 1 and 8 in FULL_WORK (default /work/runs/full2), and prints
+Markdown tables:
 bulk density per bed (model, v_set, box) and final (dosed) mass per run with the differences the studies
 ask about. --plot writes bulk density over v_set for both models. Needs h5py (python3-h5py).
 """
@@ -17,6 +18,7 @@ import sys
 import h5py
 import numpy as np
 
+TABLE4_RUN = {19: 1, 34: 8}  # inner diameter [0.1 mm] -> the Table 4 run (2500 cph, cl 2.5, h 5) studied
 THESIS_DENSITY = {"luding": (0.8, 819.1), "hertz": (0.6, 807.6)}  # thesis 3.2.3: v_set, kg/m^3
 
 
@@ -67,6 +69,7 @@ def run_row(path):
             "t_ms": t[-1] * 1e3 if len(t) else 0.0, "final_mg": mass[-1] * 1e6 if len(mass) else float("nan"),
             "bottom_mg": mass[bottom] * 1e6, "wall_min": float(attr(f, "wall_seconds", 0.0)) / 60,
             "threads": int(attr(f, "threads", 0)), "seed": int(attr(f, "seed", 0)),
+            "run": TABLE4_RUN.get(round(float(attr(f, "inner_diameter")) * 1e4), 0),
             # cross-section of the tube (outer wall) over the box area: the share of the bed it displaces
             "tube_share": math.pi * (0.5 * float(attr(f, "inner_diameter")) + float(attr(f, "wall_thickness"))) ** 2
             / (float(attr(f, "box_x")) * float(attr(f, "box_y"))),
@@ -78,14 +81,17 @@ def main(argv):
         print(__doc__)
         return 2
     work = argv[1]
-    full = argv[argv.index("--full") + 1] if "--full" in argv else "/work/runs/full"
+    full = argv[argv.index("--full") + 1] if "--full" in argv else "/work/runs/full2"
     plot = argv[argv.index("--plot") + 1] if "--plot" in argv else None
     beds = [bed_row(p) for p in sorted(glob.glob(os.path.join(work, "bed_*.h5")) +
-                                       glob.glob(os.path.join(full, "beds", "bed_*_h5.h5")))
+                                       glob.glob(os.path.join(full, "beds", "bed_*_h5*.h5")))
             if not p.endswith(".checkpoint.h5")]
-    runs = [run_row(p) for p in sorted(glob.glob(os.path.join(work, "run*.h5")) +
-                                       glob.glob(os.path.join(full, "traces", "run01_luding.h5")))
+    runs = [run_row(p) for p in sorted(glob.glob(os.path.join(work, "run*.h5")))
             if not p.endswith(".checkpoint.h5")]
+    for p in sorted(glob.glob(os.path.join(full, "traces", "run0[18]_luding.h5"))):
+        r = run_row(p)
+        r["file"] = "suite: " + r["file"]
+        runs.append(r)
 
     print("## Bulk density of the h = 5 mm bed\n")
     print("| bed | model | v_set [m/s] | insertion solid fraction | box [mm] | particles | settled after [ms] "
@@ -98,28 +104,36 @@ def main(argv):
         print(f"| {b['file']} | {b['model']} | {b['v_set']:.1f} | {b['insertion']:.2f} | {b['box_mm']:.1f} | {b['particles']:,} | "
               f"{b['settle_ms']:.1f} | {b['bulk_density']:.1f} | {b['solid_fraction']:.3f} | {vs} |")
 
-    print("\n## Run 1 (Table 4: 2500 cph, d 1.9 mm, cl 2.5 mm, h 5 mm; experiment 6.0 mg)\n")
-    print("| trace | box [mm] | tube / box area | bed seed | dt [s] | mu_d | particles | complete "
-          "| final mass [mg] | mass at the bottom [mg] | wall [min] | threads |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for r in runs:
-        done = "yes" if r["complete"] else f"no (t = {r['t_ms']:.1f} ms)"
-        print(f"| {r['file']} | {r['box_mm']:.1f} | {r['tube_share']:.3f} | {r['seed']} | {r['dt']:.0e} | {r['mu_d']} | {r['particles']:,} | {done} | "
-              f"{r['final_mg']:.3f} | {r['bottom_mg']:.3f} | {r['wall_min']:.1f} | {r['threads']} |")
+    titles = {1: "Run 1 (Table 4: 2500 cph, d 1.9 mm, cl 2.5 mm, h 5 mm; experiment 6.0 mg)",
+              8: "Run 8 (Table 4: 2500 cph, d 3.4 mm, cl 2.5 mm, h 5 mm; experiment 19.9 mg)"}
+    for run, title in titles.items():
+        print(f"\n## {title}\n")
+        print("| trace | box [mm] | tube / box area | bed seed | dt [s] | mu_d | particles | complete "
+              "| final mass [mg] | mass at the bottom [mg] | wall [min] | threads |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+        for r in sorted((r for r in runs if r["run"] == run), key=lambda r: (-r["box_mm"], r["dt"], r["file"])):
+            done = "yes" if r["complete"] else f"no (t = {r['t_ms']:.1f} ms)"
+            print(f"| {r['file']} | {r['box_mm']:.1f} | {r['tube_share']:.3f} | {r['seed']} | {r['dt']:.0e} | {r['mu_d']} | "
+                  f"{r['particles']:,} | {done} | {r['final_mg']:.3f} | {r['bottom_mg']:.3f} | {r['wall_min']:.1f} | {r['threads']} |")
 
-    def find(box, dt, mu_d, seed=8):
+    def find(run, box, dt, mu_d, seed=8):
         for r in runs:
-            if r["complete"] and abs(r["box_mm"] - box) < 1e-6 and abs(r["dt"] - dt) < 1e-12 \
+            if r["run"] == run and r["complete"] and abs(r["box_mm"] - box) < 1e-6 and abs(r["dt"] - dt) < 1e-12 \
                     and abs(r["mu_d"] - mu_d) < 1e-9 and r["seed"] == seed:
                 return r
         return None
 
     print("\n## Differences\n")
-    for what, a, b in [("box 4.5 mm vs 6 mm (dt 1e-7, mu_d 0.3)", (4.5, 1e-7, 0.3), (6.0, 1e-7, 0.3)),
-                       ("dt 2e-7 vs 1e-7 (box 4.5 mm, mu_d 0.3)", (4.5, 2e-7, 0.3), (4.5, 1e-7, 0.3)),
-                       ("mu_d 0.24 vs 0.3 (box 4.5 mm, dt 2e-7)", (4.5, 2e-7, 0.24), (4.5, 2e-7, 0.3)),
-                       ("bed seed 9 vs 8 (box 4.5 mm, dt 2e-7, mu_d 0.3)", (4.5, 2e-7, 0.3, 9), (4.5, 2e-7, 0.3)),
-                       ("box 3.5 mm vs 4.5 mm (dt 2e-7, mu_d 0.3)", (3.5, 2e-7, 0.3), (4.5, 2e-7, 0.3))]:
+    for what, a, b in [("run 1: box 4.5 mm vs 6 mm (dt 1e-7, mu_d 0.3)", (1, 4.5, 1e-7, 0.3), (1, 6.0, 1e-7, 0.3)),
+                       ("run 1: dt 2e-7 vs 1e-7 (box 4.5 mm, mu_d 0.3)", (1, 4.5, 2e-7, 0.3), (1, 4.5, 1e-7, 0.3)),
+                       ("run 1: mu_d 0.24 vs 0.3 (box 4.5 mm, dt 2e-7)", (1, 4.5, 2e-7, 0.24), (1, 4.5, 2e-7, 0.3)),
+                       ("run 1: bed seed 9 vs 8 (box 4.5 mm, dt 2e-7, mu_d 0.3)", (1, 4.5, 2e-7, 0.3, 9), (1, 4.5, 2e-7, 0.3)),
+                       ("run 1: box 3.5 mm vs 4.5 mm (dt 2e-7, mu_d 0.3)", (1, 3.5, 2e-7, 0.3), (1, 4.5, 2e-7, 0.3)),
+                       ("run 1: box 6 mm (dt 1e-7) vs 8 mm (dt 2e-7)", (1, 6.0, 1e-7, 0.3), (1, 8.0, 2e-7, 0.3)),
+                       ("run 1: box 4.5 mm vs 8 mm (dt 2e-7)", (1, 4.5, 2e-7, 0.3), (1, 8.0, 2e-7, 0.3)),
+                       ("run 8: box 6 mm (dt 1e-7) vs 9.5 mm (dt 2e-7)", (8, 6.0, 1e-7, 0.3), (8, 9.5, 2e-7, 0.3)),
+                       ("run 8: box 8 mm vs 9.5 mm (dt 2e-7)", (8, 8.0, 2e-7, 0.3), (8, 9.5, 2e-7, 0.3)),
+                       ("run 8: box 6 mm (dt 1e-7) vs 8 mm (dt 2e-7)", (8, 6.0, 1e-7, 0.3), (8, 8.0, 2e-7, 0.3))]:
         ra, rb = find(*a), find(*b)
         if ra and rb:
             print(f"- {what}: final {ra['final_mg']:.3f} vs {rb['final_mg']:.3f} mg, "

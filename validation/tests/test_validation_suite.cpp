@@ -1,6 +1,7 @@
 // Unit tests of the validation machinery (label unit): Table 4 arithmetic against the thesis' own columns,
 // the suite manifest reader (the committed manifests and synthetic ones), the run selection, and the trace
 // comparison on tiny synthetic traces.
+#include "dosator/config.hpp"
 #include "dosator/error.hpp"
 #include "dosator/hdf5_io.hpp"
 #include "dosator/validation.hpp"
@@ -27,7 +28,8 @@ class TempDir {
 public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path = fs::temp_directory_path() / ("dosator_validation_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    path = fs::temp_directory_path() /
+           ("dosator_validation_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
     fs::remove_all(path);
     fs::create_directories(path);
   }
@@ -44,7 +46,9 @@ void write(const fs::path& p, const std::string& text) {
   std::ofstream(p) << text;
 }
 
-double round2(double x) { return std::round(x * 100.0) / 100.0; }
+double round2(double x) {
+  return std::round(x * 100.0) / 100.0;
+}
 
 } // namespace
 
@@ -68,8 +72,10 @@ TEST(Table4, DeviationFromThePrintedMassesAgreesWithinTheirRounding) {
   // deviation of the printed mass may differ by 0.05 mg / m_exp (plus the deviation's own 0.005 %).
   for (const Table4Row& r : read_table4(validation_dir / "table4-validation.csv")) {
     const double bound = 100.0 * 0.05 / r.experiment_mg + 0.005 + 1e-9;
-    EXPECT_NEAR(deviation_pct(r.hertz_mg, r.experiment_mg), r.hertz_dev_pct, bound) << "run " << r.run << " Hertz";
-    EXPECT_NEAR(deviation_pct(r.luding_mg, r.experiment_mg), r.luding_dev_pct, bound) << "run " << r.run << " Luding";
+    EXPECT_NEAR(deviation_pct(r.hertz_mg, r.experiment_mg), r.hertz_dev_pct, bound)
+        << "run " << r.run << " Hertz";
+    EXPECT_NEAR(deviation_pct(r.luding_mg, r.experiment_mg), r.luding_dev_pct, bound)
+        << "run " << r.run << " Luding";
   }
   EXPECT_DOUBLE_EQ(deviation_pct(19.6, 19.6), 0.0);
   EXPECT_NEAR(deviation_pct(11.0, 10.0), 10.0, 1e-12);
@@ -87,8 +93,9 @@ TEST(Table4, ReportTableHasTheThesisColumnsAndMeans) {
     rows.push_back(row);
   }
   const std::string t = report_table(rows);
-  EXPECT_NE(t.find("| 8 | 2500 | 3.4 | 2.5 | 5 | 19.9 | 19.1 | -4.07 | - | - | 19.6 | -1.70 | 19.90 | +0.00 |"),
-            std::string::npos)
+  EXPECT_NE(
+      t.find("| 8 | 2500 | 3.4 | 2.5 | 5 | 19.9 | 19.1 | -4.07 | - | - | 19.6 | -1.70 | 19.90 | +0.00 |"),
+      std::string::npos)
       << t;
   EXPECT_NE(t.find("| 5.7 | -5.03 | 6.60 | +10.00 |"), std::string::npos) << t;
   // Mean row: thesis Hertz 6.62, engine Hertz none, thesis Luding 4.14, engine Luding (10 + 0)/2 = 5.00.
@@ -99,8 +106,9 @@ TEST(Table4, BadFilesAreInputErrors) {
   TempDir d;
   write(d.path / "a.csv", "# comment\nrun,n_cph\n1,2500\n");
   EXPECT_THROW(read_table4(d.path / "a.csv"), InputError); // missing columns
-  write(d.path / "b.csv",
-        "run,n_cph,d_mm,cl_mm,h_mm,experiment_mg,hertz_mg,hertz_dev_pct,luding_mg,luding_dev_pct\n1,2500,x,2.5,5,6,5.5,-8,5.7,-5\n");
+  const std::string columns = "run,n_cph,d_mm,cl_mm,h_mm,experiment_mg,hertz_mg,hertz_dev_pct,luding_mg,"
+                              "luding_dev_pct\n";
+  write(d.path / "b.csv", columns + "1,2500,x,2.5,5,6,5.5,-8,5.7,-5\n");
   try {
     read_table4(d.path / "b.csv");
     ADD_FAILURE() << "no error";
@@ -117,7 +125,7 @@ TEST(Manifest, CommittedSuitesAreComplete) {
     const char* name;
     std::size_t runs, beds;
   };
-  for (const Expect& e : {Expect{"ci", 12, 3}, Expect{"ci-hertz", 12, 3}, Expect{"full", 24, 6}}) {
+  for (const Expect& e : {Expect{"ci", 12, 3}, Expect{"ci-hertz", 12, 3}, Expect{"full", 24, 14}}) {
     const Suite s = load_suite(suite_manifest(validation_dir, e.name));
     EXPECT_EQ(s.name, e.name);
     EXPECT_EQ(s.runs.size(), e.runs) << e.name;
@@ -137,14 +145,38 @@ TEST(Manifest, CommittedSuitesAreComplete) {
   }
 }
 
+// The full suite's box per tube (validation/README.md, "Scales"; sensitivity/README.md): every run's bed box
+// is its outer tube diameter + 2 x 2.75 mm (the margin run 1 has in the 8 mm box of the box study), rounded
+// up to 0.5 mm, square; the doses run at the dt of the dt study (2e-7 s), the beds at 1e-7 s.
+TEST(Manifest, FullSuiteBoxPerTubeAndTimeSteps) {
+  const Suite s = load_suite(suite_manifest(validation_dir, "full"));
+  const double margin = 2.75e-3, step = 0.5e-3;
+  std::set<double> boxes;
+  for (const RunEntry& r : s.runs) {
+    ConfigReader run(r.config, {});
+    ConfigReader bed(s.bed(r.bed).config, {});
+    const double outer = run.number("tube.inner_diameter", 0) + 2 * run.number("tube.wall_thickness", 0);
+    const double box_x = bed.number("box.size_x", 0), box_y = bed.number("box.size_y", 0);
+    EXPECT_EQ(box_x, box_y) << r.bed;
+    EXPECT_GE(box_x, outer + 2 * margin - 1e-12) << r.name << " in " << r.bed;
+    EXPECT_LT(box_x, outer + 2 * margin + step) << r.name << " in " << r.bed;
+    EXPECT_NEAR(std::remainder(box_x, step), 0.0, 1e-12) << r.bed;
+    EXPECT_EQ(run.number("dt", 0), 2e-7) << r.name;
+    EXPECT_EQ(bed.number("dt", 0), 1e-7) << r.bed;
+    boxes.insert(box_x);
+  }
+  EXPECT_EQ(boxes, (std::set<double>{8e-3, 9e-3, 9.5e-3})); // d = 1.9, 2.8, 3.4 mm (Table 4)
+}
+
 TEST(Manifest, SyntheticManifestAndErrors) {
   TempDir d;
   write(d.path / "bed.toml", "");
   write(d.path / "run.toml", "");
   const std::string head = "suite = \"t\"\ntable4 = \"../x.csv\"\nreference = \"ref\"\n";
   const std::string bed = "[[bed]]\nname = \"b\"\nconfig = \"bed.toml\"\n";
-  const std::string run = "[[run]]\nname = \"r\"\ntable4_run = 8\nmodel = \"luding\"\nbed = \"b\"\nconfig = \"run.toml\"\n"
-                          "estimated_particles = 10\nestimated_steps = 20\n";
+  const std::string run =
+      "[[run]]\nname = \"r\"\ntable4_run = 8\nmodel = \"luding\"\nbed = \"b\"\nconfig = \"run.toml\"\n"
+      "estimated_particles = 10\nestimated_steps = 20\n";
   write(d.path / "ok.toml", head + "[tolerance]\nrel = 1e-12\n" + bed + run);
   const Suite s = load_suite(d.path / "ok.toml");
   EXPECT_EQ(s.name, "t");
@@ -170,10 +202,14 @@ TEST(Manifest, SyntheticManifestAndErrors) {
   expect_error(head + bed + bed + run, "used twice");
   expect_error(head + run, "no bed named \"b\"");
   expect_error(head + bed, "lists no [[run]]");
-  expect_error(head + bed + "[[run]]\nname = \"r\"\ntable4_run = 8\nmodel = \"dem\"\nbed = \"b\"\nconfig = \"run.toml\"\n",
-               "model must be");
-  expect_error(head + bed + "[[run]]\nname = \"r\"\ntable4_run = 8\nmodel = \"luding\"\nbed = \"b\"\nconfig = \"no.toml\"\n",
-               "no such file");
+  expect_error(
+      head + bed +
+          "[[run]]\nname = \"r\"\ntable4_run = 8\nmodel = \"dem\"\nbed = \"b\"\nconfig = \"run.toml\"\n",
+      "model must be");
+  expect_error(
+      head + bed +
+          "[[run]]\nname = \"r\"\ntable4_run = 8\nmodel = \"luding\"\nbed = \"b\"\nconfig = \"no.toml\"\n",
+      "no such file");
   expect_error(head + "[tolerance]\nrel = -1\n" + bed + run, "must be >= 0");
   expect_error("suite = \n", "bad.toml:1");
   EXPECT_THROW(load_suite(d.path / "none.toml"), InputError);
@@ -221,7 +257,8 @@ TEST(Compare, IdenticalTracesAreBitwise) {
   EXPECT_TRUE(c.bitwise());
   EXPECT_EQ(c.datasets.size(), 3u);
   EXPECT_DOUBLE_EQ(c.new_final_mass, 3e-6);
-  EXPECT_NE(c.describe("run08").find("PASS run08: 3 datasets x 4 samples bitwise identical"), std::string::npos)
+  EXPECT_NE(c.describe("run08").find("PASS run08: 3 datasets x 4 samples bitwise identical"),
+            std::string::npos)
       << c.describe("run08");
 }
 
@@ -250,7 +287,9 @@ TEST(Compare, ReadableDiffNamesTheFirstSampleAndTheMassChange) {
   ASSERT_FALSE(c.passes());
   const std::string text = c.describe("run08_luding");
   EXPECT_NE(text.find("FAIL run08_luding: 1 of 3 datasets differ"), std::string::npos) << text;
-  EXPECT_NE(text.find("final mass: 3.000000 mg (reference) -> 3.500000 mg (new), +16.67 %"), std::string::npos) << text;
+  EXPECT_NE(text.find("final mass: 3.000000 mg (reference) -> 3.500000 mg (new), +16.67 %"),
+            std::string::npos)
+      << text;
   EXPECT_NE(text.find("mass"), std::string::npos);
   EXPECT_NE(text.find("#3 t = 0.3000 ms"), std::string::npos) << text;
   EXPECT_EQ(text.find("pressure"), std::string::npos) << "passing datasets are listed only with verbose";
@@ -261,7 +300,8 @@ TEST(Compare, ReadableDiffNamesTheFirstSampleAndTheMassChange) {
 
 TEST(Compare, LengthAndDatasetMismatches) {
   Trace shorter = synthetic();
-  for (auto& col : shorter.columns) col.pop_back();
+  for (auto& col : shorter.columns)
+    col.pop_back();
   const TraceComparison c = compare_traces(synthetic(), shorter, Tolerance{1, 1});
   EXPECT_FALSE(c.passes()); // a shorter trace never passes, whatever the tolerance
   ASSERT_TRUE(c.datasets[0].first.has_value());
