@@ -13,7 +13,7 @@
 #         solid fraction 0.1 instead of 0.33)
 # Usage: validation/sensitivity/run.sh [WORK [WORK_FULL]]
 #   WORK default /work/runs/sens; WORK_FULL (the full suite's work folder, default /work/runs/full2): its
-#   8 mm bed is linked instead of being made twice (bitwise the same bed). Env DOSATOR, JOBS=2.
+#   8 mm bed is linked instead of being made twice (same keys and values, so the same bed). Env DOSATOR, JOBS=2.
 # Every job is skipped when its output is complete and resumed from its checkpoint when interrupted;
 # `validation/sensitivity/summarize.py WORK` tabulates the results. Cost on 2 cores (1 thread per job, 2 jobs;
 # measured 2026-12-14/15): ~2 h for the 2-4.5 mm jobs, ~3 h more for the 6 mm runs, ~2 h for run 8 at 8 mm.
