@@ -159,11 +159,11 @@ def main(argv):
                             if b["model"] == model and b["insertion"] < 0.3)
             if dilute:
                 ax.plot(*zip(*dilute), marker=marker, ls=":", color=color,
-                        label=f"{model}, inserted at solid fraction 0.1")
+                        label=f"{model}, inserted at solid fraction 0.1-0.2")
             big = [(b["v_set"], b["bulk_density"]) for b in beds if b["model"] == model and b["box_mm"] > 4]
             if big:
                 ax.plot(*zip(*big), marker=marker, ls="none", mfc="none", ms=11, color=color,
-                        label=f"{model}, 4.5 and 6 mm boxes")
+                        label=f"{model}, 3.5-9.5 mm boxes")
         # Thesis Section 4.5 / Fig. 22 (Luding): 790 -> 832 kg/m^3 for v_set 0.6 -> 1.0 m/s.
         ax.plot([0.6, 1.0], [790.0, 832.0], "k--", lw=1, label="thesis Fig. 22 (Luding), end points")
         for model, (v, rho) in THESIS_DENSITY.items():
