@@ -1,11 +1,12 @@
 # The git revision goes into every trace and bed file (program_version), so results name the code that
-# made them. Re-run cmake to refresh it; "unknown" outside a git checkout.
-execute_process(COMMAND git describe --always --dirty --abbrev=10 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE DOSATOR_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT DOSATOR_GIT_REVISION)
-  set(DOSATOR_GIT_REVISION unknown)
-endif()
-configure_file(include/dosator/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/dosator/version.hpp @ONLY)
+# made them. It is read at every build (not only when cmake configures), into one generated source file.
+set(DOSATOR_VERSION_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
+set(DOSATOR_VERSION_COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
+    -DIN=${CMAKE_CURRENT_SOURCE_DIR}/src/version.cpp.in -DOUT=${DOSATOR_VERSION_SOURCE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/version.cmake)
+execute_process(COMMAND ${DOSATOR_VERSION_COMMAND}) # so that the file exists before the first build
+add_custom_target(dosator_git_version COMMAND ${DOSATOR_VERSION_COMMAND} BYPRODUCTS ${DOSATOR_VERSION_SOURCE}
+                  COMMENT "git revision for program_version")
 
 add_library(dosator_engine STATIC
   src/parameters.cpp
@@ -28,8 +29,10 @@ add_library(dosator_engine STATIC
   src/validation.cpp
   src/liggghts_io.cpp
   src/bed_step.cpp
+  ${DOSATOR_VERSION_SOURCE}
 )
-target_include_directories(dosator_engine PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(dosator_engine PUBLIC include)
+add_dependencies(dosator_engine dosator_git_version)
 target_include_directories(dosator_engine SYSTEM PUBLIC ${CLI11_INCLUDE_DIR})
 target_link_libraries(dosator_engine PUBLIC OpenMP::OpenMP_CXX PkgConfig::TOMLPP dosator_fp
                       PRIVATE dosator_warnings HDF5::HDF5)

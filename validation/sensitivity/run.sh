@@ -4,8 +4,8 @@
 #         6, 8 and 9.5 mm boxes (9.5 mm: the full suite's run 8): the box per tube of the full suite
 #   dt    run 1 (4.5 mm box) at dt = 2e-7 s against 1e-7 s
 #   mu_d  run 1 (4.5 mm box, dt 2e-7 s) with mu_d = 0.24 (NOTES item 4: mu_d / mu_s = 0.3) against 0.3
-#   seed  run 1 (4.5 mm box, dt 2e-7 s) in a second bed (seed 9): the bed-to-bed scatter the others are
-#         measured against
+#   seed  run 1 (4.5 mm box, dt 2e-7 s) in beds of seeds 9, 10, 11 against seed 8: the bed-to-bed scatter
+#         the others are measured against
 #   v_set bulk density of the h = 5 mm bed against the settling velocity, 2 x 2 mm box, both models
 #         (Luding 0.4-1.0, Hertz 0.3-1.0 m/s)
 #         (and Hertz with Bo = 0 and Bo = 3200 = 400 x 8, the cohesion on the particle's own weight
@@ -72,7 +72,9 @@ printf '%s\n' \
   "bed_hertz_box2_v0.6_ins0.2 $H 0.6 2 --set bed.insertion_solid_fraction=0.2" \
   "bed_luding_h5_box6 $L 0.8 6" \
   "bed_hertz_h5_box6 $H 0.6 6" \
-  "bed_luding_h5_box8 $L 0.8 8" |
+  "bed_luding_h5_box8 $L 0.8 8" \
+  "bed_luding_h5_box45_seed10 $L 0.8 4.5 --set seed=10" \
+  "bed_luding_h5_box45_seed11 $L 0.8 4.5 --set seed=11" |
   xargs -P "$JOBS" -I{} bash -c 'bed_job {}'
 # Stage 2: dosing runs (Table 4 runs 1 and 8).
 printf '%s\n' \
@@ -83,6 +85,8 @@ printf '%s\n' \
   "run01_box35_dt2e-7 run01_luding.toml bed_luding_h5_box35 --set dt=2e-7" \
   "run01_box6_dt1e-7 run01_luding.toml bed_luding_h5_box6 --set dt=1e-7" \
   "run08_box6_dt1e-7 run08_luding.toml bed_luding_h5_box6 --set dt=1e-7" \
+  "run01_box45_seed10_dt2e-7 run01_luding.toml bed_luding_h5_box45_seed10 --set dt=2e-7" \
+  "run01_box45_seed11_dt2e-7 run01_luding.toml bed_luding_h5_box45_seed11 --set dt=2e-7" \
   "run08_box8_dt2e-7 run08_luding.toml bed_luding_h5_box8 --set dt=2e-7" |
   xargs -P "$JOBS" -I{} bash -c 'dose_job {}'
 echo "done: $HERE/summarize.py $WORK --full $WORK_FULL"

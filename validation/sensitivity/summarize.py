@@ -123,6 +123,17 @@ def main(argv):
                 return r
         return None
 
+    seeds = [r for r in runs if r["run"] == 1 and r["complete"] and abs(r["box_mm"] - 4.5) < 1e-6
+             and abs(r["dt"] - 2e-7) < 1e-12 and abs(r["mu_d"] - 0.3) < 1e-9]
+    if len(seeds) >= 2:
+        print("\n## Bed-to-bed scatter (run 1, box 4.5 mm, dt 2e-7, mu_d 0.3; one bed per seed)\n")
+        for key, what in (("final_mg", "final"), ("bottom_mg", "at the bottom")):
+            v = np.array([r[key] for r in seeds])
+            print(f"- {what}: seeds {', '.join(str(r['seed']) for r in seeds)}: "
+                  f"{', '.join(f'{x:.3f}' for x in v)} mg; mean {v.mean():.3f} mg, sample standard deviation "
+                  f"{v.std(ddof=1):.3f} mg ({100 * v.std(ddof=1) / v.mean():.2f} %), range "
+                  f"{100 * (v.max() - v.min()) / v.mean():.2f} %")
+
     print("\n## Differences\n")
     for what, a, b in [("run 1: box 4.5 mm vs 6 mm (dt 1e-7, mu_d 0.3)", (1, 4.5, 1e-7, 0.3), (1, 6.0, 1e-7, 0.3)),
                        ("run 1: dt 2e-7 vs 1e-7 (box 4.5 mm, mu_d 0.3)", (1, 4.5, 2e-7, 0.3), (1, 4.5, 1e-7, 0.3)),
