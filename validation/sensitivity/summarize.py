@@ -116,15 +116,14 @@ def main(argv):
             print(f"| {r['file']} | {r['box_mm']:.1f} | {r['tube_share']:.3f} | {r['seed']} | {r['dt']:.0e} | {r['mu_d']} | "
                   f"{r['particles']:,} | {done} | {r['final_mg']:.3f} | {r['bottom_mg']:.3f} | {r['wall_min']:.1f} | {r['threads']} |")
 
-    def find(run, box, dt, mu_d, seed=8):
-        for r in runs:
-            if r["run"] == run and r["complete"] and abs(r["box_mm"] - box) < 1e-6 and abs(r["dt"] - dt) < 1e-12 \
-                    and abs(r["mu_d"] - mu_d) < 1e-9 and r["seed"] == seed:
-                return r
-        return None
+    def matches(r, run, box, dt, mu_d):
+        return r["run"] == run and r["complete"] and abs(r["box_mm"] - box) < 1e-6 and abs(r["dt"] - dt) < 1e-12 \
+            and abs(r["mu_d"] - mu_d) < 1e-9
 
-    seeds = [r for r in runs if r["run"] == 1 and r["complete"] and abs(r["box_mm"] - 4.5) < 1e-6
-             and abs(r["dt"] - 2e-7) < 1e-12 and abs(r["mu_d"] - 0.3) < 1e-9]
+    def find(run, box, dt, mu_d, seed=8):
+        return next((r for r in runs if matches(r, run, box, dt, mu_d) and r["seed"] == seed), None)
+
+    seeds = [r for r in runs if matches(r, 1, 4.5, 2e-7, 0.3)]
     if len(seeds) >= 2:
         print("\n## Bed-to-bed scatter (run 1, box 4.5 mm, dt 2e-7, mu_d 0.3; one bed per seed)\n")
         for key, what in (("final_mg", "final"), ("bottom_mg", "at the bottom")):
