@@ -2,6 +2,7 @@
 # Sensitivity studies of the full-scale validation (issue 5; validation/sensitivity/README.md):
 #   box   run 1 in 3.5, 4.5, 6 and 8 mm boxes (the 8 mm one is the full suite's run 1, WORK_FULL) and run 8 in
 #         6, 8 and 9.5 mm boxes (9.5 mm: the full suite's run 8): the box per tube of the full suite
+#         (and run 1 on the 6 mm bed again at dt = 2e-7 s: is its low mass the bed or the run?)
 #   dt    run 1 (4.5 mm box) at dt = 2e-7 s against 1e-7 s
 #   mu_d  run 1 (4.5 mm box, dt 2e-7 s) with mu_d = 0.24 (NOTES item 4: mu_d / mu_s = 0.3) against 0.3
 #   seed  run 1 (4.5 mm box, dt 2e-7 s) in beds of seeds 9, 10, 11 against seed 8: the bed-to-bed scatter
@@ -13,7 +14,8 @@
 #         solid fraction 0.1 instead of 0.33)
 # Usage: validation/sensitivity/run.sh [WORK [WORK_FULL]]
 #   WORK default /work/runs/sens; WORK_FULL (the full suite's work folder, default /work/runs/full2): its
-#   8 mm bed is linked instead of being made twice (same keys and values, so the same bed). Env DOSATOR, JOBS=2.
+#   8 mm bed is linked instead of being made twice (same keys and values, so the same bed). Env DOSATOR,
+#   JOBS=2 (jobs at once), THREADS=1 (threads per job; results do not depend on it).
 # Every job is skipped when its output is complete and resumed from its checkpoint when interrupted;
 # `validation/sensitivity/summarize.py WORK` tabulates the results. Cost on 2 cores (1 thread per job, 2 jobs;
 # measured 2026-12-14/15): ~2 h for the 2-4.5 mm jobs, ~3 h more for the 6 mm runs, ~2 h for run 8 at 8 mm.
@@ -26,13 +28,14 @@ WORK=${1:-/work/runs/sens}
 WORK_FULL=${2:-/work/runs/full2}
 DOSATOR=${DOSATOR:-$HERE/../../build/engine/dosator}
 JOBS=${JOBS:-2}
+THREADS=${THREADS:-1}
 mkdir -p "$WORK"
-export OMP_WAIT_POLICY=passive DOSATOR FULL WORK
+export OMP_WAIT_POLICY=passive DOSATOR FULL WORK THREADS
 
 bed_job() { # name config v_set box_mm [extra --set ...]
   local name=$1 cfg=$2 v=$3 box=$4; shift 4
   [ -f "$WORK/$name.h5" ] && return 0
-  "$DOSATOR" bed "$FULL/$cfg" --out "$WORK/$name.h5" --threads 1 --quiet \
+  "$DOSATOR" bed "$FULL/$cfg" --out "$WORK/$name.h5" --threads "$THREADS" --quiet \
     --set box.size_x=${box}e-3 --set box.size_y=${box}e-3 --set bed.settling_velocity=$v "$@" \
     > "$WORK/$name.log" 2>&1
 }
@@ -41,7 +44,7 @@ dose_job() { # name run-config bed [--set ...]
   [ -f "$WORK/$name.done" ] && return 0
   local resume=""
   [ -f "$WORK/$name.h5.checkpoint.h5" ] && resume=--resume
-  "$DOSATOR" dose "$FULL/$cfg" --bed "$WORK/$bed.h5" --out "$WORK/$name.h5" --threads 1 \
+  "$DOSATOR" dose "$FULL/$cfg" --bed "$WORK/$bed.h5" --out "$WORK/$name.h5" --threads "$THREADS" \
     --quiet $resume "$@" >> "$WORK/$name.log" 2>&1
   touch "$WORK/$name.done"
 }
@@ -87,6 +90,7 @@ printf '%s\n' \
   "run08_box6_dt1e-7 run08_luding.toml bed_luding_h5_box6 --set dt=1e-7" \
   "run01_box45_seed10_dt2e-7 run01_luding.toml bed_luding_h5_box45_seed10 --set dt=2e-7" \
   "run01_box45_seed11_dt2e-7 run01_luding.toml bed_luding_h5_box45_seed11 --set dt=2e-7" \
-  "run08_box8_dt2e-7 run08_luding.toml bed_luding_h5_box8 --set dt=2e-7" |
+  "run08_box8_dt2e-7 run08_luding.toml bed_luding_h5_box8 --set dt=2e-7" \
+  "run01_box6_dt2e-7 run01_luding.toml bed_luding_h5_box6 --set dt=2e-7" |
   xargs -P "$JOBS" -I{} bash -c 'dose_job {}'
 echo "done: $HERE/summarize.py $WORK --full $WORK_FULL"
