@@ -1,13 +1,14 @@
 #!/usr/bin/python3
 """Tabulate the sensitivity studies of validation/sensitivity/run.sh (README.md there).
 
-Usage: validation/sensitivity/summarize.py WORK [--full FULL_WORK] [--plot PNG]
+Usage: validation/sensitivity/summarize.py WORK [--full FULL_WORK] [--plot PNG] [--plot-mass PNG]
 
 Reads every finished bed (bed_*.h5) and dosing trace (run*.h5 with a .done marker or complete steps) in
 WORK, and the full suite's h = 5 mm beds and runs 1 and 8 in FULL_WORK (default /work/runs/full2), and prints
 Markdown tables:
 bulk density per bed (model, v_set, box) and final (dosed) mass per run with the differences the studies
-ask about. --plot writes bulk density over v_set for both models. Needs h5py (python3-h5py).
+ask about. --plot writes bulk density over v_set for both models; --plot-mass the chamber mass over time of
+every complete run-1 and run-8 trace (where the runs part). Needs h5py (python3-h5py).
 """
 import glob
 import math
@@ -64,6 +65,7 @@ def run_row(path):
         mu_d = sets.get("luding.mu_d", re.findall(r"^mu_d\s*=\s*(\S+)", attr(f, "config", ""), re.M)[-1])
         bottom = int(np.argmin(z))
         return {
+            "path": path, "t": t, "mass": mass,
             "file": os.path.basename(path), "box_mm": float(attr(f, "box_x")) * 1e3, "dt": dt,
             "mu_d": float(mu_d), "particles": int(attr(f, "particles")), "complete": complete,
             "t_ms": t[-1] * 1e3 if len(t) else 0.0, "final_mg": mass[-1] * 1e6 if len(mass) else float("nan"),
@@ -83,6 +85,7 @@ def main(argv):
     work = argv[1]
     full = argv[argv.index("--full") + 1] if "--full" in argv else "/work/runs/full2"
     plot = argv[argv.index("--plot") + 1] if "--plot" in argv else None
+    plot_mass = argv[argv.index("--plot-mass") + 1] if "--plot-mass" in argv else None
     beds = [bed_row(p) for p in sorted(glob.glob(os.path.join(work, "bed_*.h5")) +
                                        glob.glob(os.path.join(full, "beds", "bed_*_h5*.h5")))
             if not p.endswith(".checkpoint.h5")]
@@ -141,6 +144,8 @@ def main(argv):
                        ("run 1: box 3.5 mm vs 4.5 mm (dt 2e-7, mu_d 0.3)", (1, 3.5, 2e-7, 0.3), (1, 4.5, 2e-7, 0.3)),
                        ("run 1: box 6 mm (dt 1e-7) vs 8 mm (dt 2e-7)", (1, 6.0, 1e-7, 0.3), (1, 8.0, 2e-7, 0.3)),
                        ("run 1: box 4.5 mm vs 8 mm (dt 2e-7)", (1, 4.5, 2e-7, 0.3), (1, 8.0, 2e-7, 0.3)),
+                       ("run 1: the 6 mm bed at dt 2e-7 vs 1e-7", (1, 6.0, 2e-7, 0.3), (1, 6.0, 1e-7, 0.3)),
+                       ("run 1: box 6 mm vs 8 mm (dt 2e-7)", (1, 6.0, 2e-7, 0.3), (1, 8.0, 2e-7, 0.3)),
                        ("run 8: box 6 mm (dt 1e-7) vs 9.5 mm (dt 2e-7)", (8, 6.0, 1e-7, 0.3), (8, 9.5, 2e-7, 0.3)),
                        ("run 8: box 8 mm vs 9.5 mm (dt 2e-7)", (8, 8.0, 2e-7, 0.3), (8, 9.5, 2e-7, 0.3)),
                        ("run 8: box 6 mm (dt 1e-7) vs 8 mm (dt 2e-7)", (8, 6.0, 1e-7, 0.3), (8, 8.0, 2e-7, 0.3))]:
@@ -151,6 +156,30 @@ def main(argv):
                   f"{rb['bottom_mg']:.3f} mg, {100 * (ra['bottom_mg'] / rb['bottom_mg'] - 1):+.2f} %")
         else:
             print(f"- {what}: not (yet) available")
+
+    if plot_mass:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+        for ax, run in zip(axes, (1, 8)):
+            for r in sorted((r for r in runs if r["run"] == run and r["complete"] and r["mu_d"] == 0.3),
+                            key=lambda r: (r["box_mm"], r["seed"], r["dt"])):
+                label = f"box {r['box_mm']:g} mm, seed {r['seed']}, dt {r['dt']:.0e}"
+                late = r["t"] >= 15e-3
+                ax.plot(r["t"][late] * 1e3, r["mass"][late] * 1e6, lw=1, label=label + (" (suite)" if "suite" in r["file"] else ""))
+            ax.set_xlim(15.0, 95.0)  # after the entry into the bed: where the runs part
+            ax.autoscale(axis="y")
+            ax.set_title(titles[run].split(";")[0] + ")", fontsize=9)
+            ax.set_xlabel("t [ms]")
+            ax.set_ylabel("mass in the chamber [mg]")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+        fig.tight_layout()
+        tmp = plot_mass + ".tmp.png"
+        fig.savefig(tmp, dpi=110)
+        os.replace(tmp, plot_mass)
+        print(f"\nplot: {plot_mass}")
 
     if plot:
         import matplotlib
