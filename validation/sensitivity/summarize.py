@@ -65,7 +65,7 @@ def run_row(path):
         mu_d = sets.get("luding.mu_d", re.findall(r"^mu_d\s*=\s*(\S+)", attr(f, "config", ""), re.M)[-1])
         bottom = int(np.argmin(z))
         return {
-            "path": path, "t": t, "mass": mass,
+            "t": t, "mass": mass,
             "file": os.path.basename(path), "box_mm": float(attr(f, "box_x")) * 1e3, "dt": dt,
             "mu_d": float(mu_d), "particles": int(attr(f, "particles")), "complete": complete,
             "t_ms": t[-1] * 1e3 if len(t) else 0.0, "final_mg": mass[-1] * 1e6 if len(mass) else float("nan"),
@@ -76,6 +76,21 @@ def run_row(path):
             "tube_share": math.pi * (0.5 * float(attr(f, "inner_diameter")) + float(attr(f, "wall_thickness"))) ** 2
             / (float(attr(f, "box_x")) * float(attr(f, "box_y"))),
         }
+
+
+def pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def save(fig, path, dpi):
+    """Write the figure to a temporary file, then rename: no half-written plot."""
+    tmp = path + ".tmp.png"
+    fig.savefig(tmp, dpi=dpi)
+    os.replace(tmp, path)
+    print(f"\nplot: {path}")
 
 
 def main(argv):
@@ -158,12 +173,9 @@ def main(argv):
             print(f"- {what}: not (yet) available")
 
     if plot_mass:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+        fig, axes = pyplot().subplots(1, 2, figsize=(11, 4))
         for ax, run in zip(axes, (1, 8)):
-            for r in sorted((r for r in runs if r["run"] == run and r["complete"] and r["mu_d"] == 0.3),
+            for r in sorted((r for r in runs if r["run"] == run and r["complete"] and abs(r["mu_d"] - 0.3) < 1e-9),
                             key=lambda r: (r["box_mm"], r["seed"], r["dt"])):
                 label = f"box {r['box_mm']:g} mm, seed {r['seed']}, dt {r['dt']:.0e}"
                 late = r["t"] >= 15e-3
@@ -176,16 +188,10 @@ def main(argv):
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7)
         fig.tight_layout()
-        tmp = plot_mass + ".tmp.png"
-        fig.savefig(tmp, dpi=110)
-        os.replace(tmp, plot_mass)
-        print(f"\nplot: {plot_mass}")
+        save(fig, plot_mass, 110)
 
     if plot:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(8.5, 4))
+        fig, ax = pyplot().subplots(figsize=(8.5, 4))
         models = sorted({b["model"] for b in beds}, key=lambda m: (not m.startswith("luding"), m))
         for model, marker in zip(models, "osv^D<>"):
             pts = sorted((b["v_set"], b["bulk_density"]) for b in beds
@@ -213,10 +219,7 @@ def main(argv):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
         fig.tight_layout()
-        tmp = plot + ".tmp.png"
-        fig.savefig(tmp, dpi=120)
-        os.replace(tmp, plot)
-        print(f"\nplot: {plot}")
+        save(fig, plot, 120)
     return 0
 
 
