@@ -150,6 +150,14 @@ def main(argv):
                   f"{', '.join(f'{x:.3f}' for x in v)} mg; mean {v.mean():.3f} mg, sample standard deviation "
                   f"{v.std(ddof=1):.3f} mg ({100 * v.std(ddof=1) / v.mean():.2f} %), range "
                   f"{100 * (v.max() - v.min()) / v.mean():.2f} %")
+        # The 6 mm bed (same run, dt 2e-7) is one more realisation: the box does not move the mass at that
+        # scale (runs 1 and 8, README "Box"), so it joins the scatter estimate.
+        six = find(1, 6.0, 2e-7, 0.3)
+        if six:
+            v = np.array([r["bottom_mg"] for r in seeds] + [six["bottom_mg"]])
+            print(f"- at the bottom, with the 6 mm bed: {len(v)} beds, sample standard deviation "
+                  f"{100 * v.std(ddof=1) / v.mean():.2f} %; the 6 mm bed is "
+                  f"{100 * (six['bottom_mg'] / v[:-1].mean() - 1):+.2f} % on the mean of the others")
 
     print("\n## Differences\n")
     for what, a, b in [("run 1: box 4.5 mm vs 6 mm (dt 1e-7, mu_d 0.3)", (1, 4.5, 1e-7, 0.3), (1, 6.0, 1e-7, 0.3)),
