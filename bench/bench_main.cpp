@@ -27,9 +27,9 @@
 // coordination number is twice that), bytes/particle (capacities of the particle arrays and the
 // neighbour list after set-up / N; the rebuild's transient buffers are not counted).
 #include "dosator/contact/contact_law.hpp"
-#include "dosator/neighbour_list.hpp"
-#include "dosator/packing.hpp"
-#include "dosator/simulation.hpp"
+#include "dosator/core/neighbour_list.hpp"
+#include "dosator/process/packing.hpp"
+#include "dosator/core/simulation.hpp"
 
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>

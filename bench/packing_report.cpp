@@ -1,6 +1,6 @@
 // dosator_packing_report [N ...] [--fraction F] [--seed S]: generation statistics of dense_random_packing.
-#include "dosator/neighbour_list.hpp"
-#include "dosator/packing.hpp"
+#include "dosator/core/neighbour_list.hpp"
+#include "dosator/process/packing.hpp"
 
 #include <cstdio>
 #include <cstdlib>

@@ -3,9 +3,9 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build}
-sources=$(ls "$root"/engine/src/*.cpp "$root"/engine/app/*.cpp "$root"/analytic/src/*.cpp "$root"/verification/src/*.cpp \
+sources=$(ls "$root"/engine/src/*/*.cpp "$root"/engine/app/*.cpp "$root"/analytic/src/*.cpp "$root"/verification/src/*.cpp \
              "$root"/validation/src/*.cpp 2>/dev/null || true)
-includes="-I $root/engine/include -I $root/analytic/include -I $root/verification/include"
+includes="-I $root/engine/include -I $root/analytic/include -I $root/verification/include -I $root/validation/include"
 # shellcheck disable=SC2086
 cppcheck --quiet --error-exitcode=1 --std=c++20 --language=c++ --enable=warning,performance,portability \
   --inline-suppr --suppress=missingIncludeSystem $includes $sources

@@ -9,26 +9,25 @@ add_custom_target(dosator_git_version COMMAND ${DOSATOR_VERSION_COMMAND} BYPRODU
                   COMMENT "git revision for program_version")
 
 add_library(dosator_engine STATIC
-  src/parameters.cpp
-  src/contact_parameters.cpp
-  src/particles.cpp
-  src/neighbour_list.cpp
-  src/simulation.cpp
-  src/timestep.cpp
-  src/walls.cpp
-  src/packing.cpp
-  src/bed.cpp
-  src/dose.cpp
-  src/config.cpp
-  src/contact_case.cpp
-  src/contact_runner.cpp
-  src/hdf5_io.cpp
-  src/vtk_output.cpp
-  src/motion.cpp
-  src/dosator_tube.cpp
-  src/validation.cpp
-  src/liggghts_io.cpp
-  src/bed_step.cpp
+  src/contact/parameters.cpp
+  src/contact/mixing.cpp
+  src/core/particles.cpp
+  src/core/neighbour_list.cpp
+  src/core/simulation.cpp
+  src/core/timestep.cpp
+  src/core/walls.cpp
+  src/process/packing.cpp
+  src/process/bed.cpp
+  src/process/dose.cpp
+  src/process/contact_case.cpp
+  src/process/contact_runner.cpp
+  src/process/motion.cpp
+  src/process/tube.cpp
+  src/process/step.cpp
+  src/io/config.cpp
+  src/io/hdf5_io.cpp
+  src/io/vtk_output.cpp
+  src/io/liggghts_io.cpp
   ${DOSATOR_VERSION_SOURCE}
 )
 target_include_directories(dosator_engine PUBLIC include)

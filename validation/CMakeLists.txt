@@ -1,11 +1,15 @@
 # Validation (issue 5, validation/README.md): the runs of the thesis' Table 4 as a regression gate.
+add_library(dosator_validation STATIC src/validation.cpp)
+target_include_directories(dosator_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(dosator_validation PUBLIC dosator_engine PRIVATE dosator_warnings)
+target_link_libraries(dosator PRIVATE dosator_validation)
 # `dosator validate` finds the manifests under this folder (validation/runs/<suite>/suite.toml).
 target_compile_definitions(dosator PRIVATE DOSATOR_VALIDATION_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # Unit tests of the machinery (manifest, comparison, report arithmetic): label unit.
 include(GoogleTest)
 add_executable(validation_unit_tests tests/test_validation_suite.cpp)
-target_link_libraries(validation_unit_tests PRIVATE dosator_engine dosator_warnings GTest::gtest_main)
+target_link_libraries(validation_unit_tests PRIVATE dosator_validation dosator_warnings GTest::gtest_main)
 target_compile_definitions(validation_unit_tests PRIVATE DOSATOR_VALIDATION_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(validation_unit_tests TEST_PREFIX "validation_unit." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

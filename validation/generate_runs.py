@@ -91,7 +91,7 @@ def hname(h_mm):
 
 
 def duration(n_cph, h, z_e=GAP):
-    """Dip-and-withdraw duration [s] of Eq. 26-30 with z0 = h + 1 mm (engine/include/dosator/motion.hpp)."""
+    """Dip-and-withdraw duration [s] of Eq. 26-30 with z0 = h + 1 mm (engine/include/dosator/process/motion.hpp)."""
     v_hat = 1.43e-4 * n_cph * math.pi / 2
     omega = 4 * math.pi * n_cph / 3600
     ratio = (h + 1e-3 - z_e) * omega / v_hat

@@ -35,8 +35,8 @@ mutate damping_sign_luding engine/include/dosator/contact/luding.hpp \
 # delta_max, F_max, t_c, the f_n trace and the raw e all pass; the phase-corrected restitution catches it.
 mutate cohesion_one_step_late engine/include/dosator/contact/hertz.hpp \
   's|ContactHistory\& /\*history\*/|ContactHistory\& history|;s|const double f0 = -p.cohesion_coefficient \* r3;  |const double f0 = history.delta_max > 0.0 ? -p.cohesion_coefficient * r3 : 0.0; history.delta_max = k.overlap; |' || rc=1
-mutate no_tangential_torque engine/src/simulation.cpp \
+mutate no_tangential_torque engine/src/core/simulation.cpp \
   's/p.torque\[i\] -= p.radius\[i\] \* cross(wc.normal, c.tangential);/(void)0;/' || rc=1
-mutate wall_r_eff_half engine/src/simulation.cpp \
+mutate wall_r_eff_half engine/src/core/simulation.cpp \
   's/k.effective_radius = p.radius\[i\]; \/\/ R_wall/k.effective_radius = 0.5 * p.radius[i]; \/\/ R_wall/' || rc=1
 exit $rc

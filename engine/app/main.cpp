@@ -1,13 +1,13 @@
 // dosator: command-line front end. Exit codes: 0 success, 2 bad input (message on stderr), 1 other failure,
 // 130 interrupted by SIGINT/SIGTERM (a checkpoint and a valid partial trace were written).
-#include "dosator/bed.hpp"
-#include "dosator/bed_step.hpp"
-#include "dosator/contact_runner.hpp"
-#include "dosator/dose.hpp"
+#include "dosator/process/bed.hpp"
+#include "dosator/process/step.hpp"
+#include "dosator/process/contact_runner.hpp"
+#include "dosator/process/dose.hpp"
 #include "dosator/error.hpp"
-#include "dosator/hdf5_io.hpp"
-#include "dosator/liggghts_io.hpp"
-#include "dosator/validation.hpp"
+#include "dosator/io/hdf5_io.hpp"
+#include "dosator/io/liggghts_io.hpp"
+#include "dosator/validation/validation.hpp"
 #include "dosator/version.hpp"
 #ifdef DOSATOR_HAVE_VERIFY
 #include "dosator/verification/verification.hpp"

@@ -2,7 +2,7 @@
 // against closed forms: Hertz elastic impact (NOTES.md "Hertz elastic impact"), Luding restitution
 // (NOTES.md "Luding elasto-plastic", both chi < 1 and chi > 1) and the Hertz damping of NOTES item 1.
 // These are the acceptance numbers: the measured errors are printed and recorded as properties.
-#include "dosator/contact_runner.hpp"
+#include "dosator/process/contact_runner.hpp"
 
 #include <gtest/gtest.h>
 

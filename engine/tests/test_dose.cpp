@@ -1,9 +1,9 @@
 // Dosing-process tests (issue 4): mass accounting, the three filling stages, 1 vs 2 threads, checkpoint and
 // resume, bed round trip. They run on a reduced bed (coarse particles, small box) so each takes seconds.
-#include "dosator/bed.hpp"
-#include "dosator/dose.hpp"
+#include "dosator/process/bed.hpp"
+#include "dosator/process/dose.hpp"
 #include "dosator/error.hpp"
-#include "dosator/hdf5_io.hpp"
+#include "dosator/io/hdf5_io.hpp"
 
 #include <gtest/gtest.h>
 

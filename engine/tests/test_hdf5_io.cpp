@@ -1,8 +1,8 @@
 #include "dosator/error.hpp"
-#include "dosator/hdf5_io.hpp"
-#include "dosator/simulation.hpp"
+#include "dosator/io/hdf5_io.hpp"
+#include "dosator/core/simulation.hpp"
 #include "dosator/version.hpp"
-#include "dosator/walls.hpp"
+#include "dosator/core/walls.hpp"
 
 #include "test_support.hpp"
 

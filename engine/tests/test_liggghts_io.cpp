@@ -1,7 +1,7 @@
-#include "dosator/bed.hpp"
+#include "dosator/process/bed.hpp"
 #include "dosator/error.hpp"
-#include "dosator/hdf5_io.hpp"
-#include "dosator/liggghts_io.hpp"
+#include "dosator/io/hdf5_io.hpp"
+#include "dosator/io/liggghts_io.hpp"
 
 #include "test_support.hpp"
 

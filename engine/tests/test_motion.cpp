@@ -1,6 +1,6 @@
 // Dosator motion profile (thesis Section 2.4.2, Eq. 26-30, Table 1; NOTES.md item 5).
 #include "dosator/error.hpp"
-#include "dosator/motion.hpp"
+#include "dosator/process/motion.hpp"
 
 #include <gtest/gtest.h>
 

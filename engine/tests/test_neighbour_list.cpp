@@ -1,9 +1,9 @@
 // Neighbour list: equality with the O(N^2) reference on random packings, the slab ownership invariant the
 // deterministic force loop relies on, validity between rebuilds, and contact history carried over a
 // rebuild that reverses the pair's orientation.
-#include "dosator/neighbour_list.hpp"
-#include "dosator/packing.hpp"
-#include "dosator/simulation.hpp"
+#include "dosator/core/neighbour_list.hpp"
+#include "dosator/process/packing.hpp"
+#include "dosator/core/simulation.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>

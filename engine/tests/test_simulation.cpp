@@ -1,8 +1,8 @@
 // Simulation-level properties of the contact loop: Newton's third law, torque / angular-momentum balance,
 // frame invariance, contacts across periodic faces and bitwise determinism across thread counts.
 #include "dosator/contact/contact_law.hpp"
-#include "dosator/packing.hpp"
-#include "dosator/simulation.hpp"
+#include "dosator/process/packing.hpp"
+#include "dosator/core/simulation.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Helpers shared by the engine's unit tests: a per-test scratch folder, the message of an expected
 // InputError, and a small reproducible bed.
 #pragma once
-#include "dosator/bed.hpp"
+#include "dosator/process/bed.hpp"
 #include "dosator/error.hpp"
 
 #include <gtest/gtest.h>

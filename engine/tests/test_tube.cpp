@@ -1,9 +1,9 @@
 // The dosator tube as a wall (dosator_tube.hpp): each contact primitive's overlap and normal, the
 // face/edge partition at the convex edges, the concave corner, spheres straddling the wall, motion,
 // the chamber test, the ParaView mesh and a resting particle read through Simulation::wall_slot_force.
-#include "dosator/dosator_tube.hpp"
+#include "dosator/process/tube.hpp"
 #include "dosator/error.hpp"
-#include "dosator/simulation.hpp"
+#include "dosator/core/simulation.hpp"
 
 #include <gtest/gtest.h>
 

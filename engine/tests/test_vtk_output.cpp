@@ -1,4 +1,4 @@
-#include "dosator/vtk_output.hpp"
+#include "dosator/io/vtk_output.hpp"
 
 #include <gtest/gtest.h>
 

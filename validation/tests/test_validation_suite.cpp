@@ -1,10 +1,10 @@
 // Unit tests of the validation machinery (label unit): Table 4 arithmetic against the thesis' own columns,
 // the suite manifest reader (the committed manifests and synthetic ones), the run selection, and the trace
 // comparison on tiny synthetic traces.
-#include "dosator/config.hpp"
+#include "dosator/io/config.hpp"
 #include "dosator/error.hpp"
-#include "dosator/hdf5_io.hpp"
-#include "dosator/validation.hpp"
+#include "dosator/io/hdf5_io.hpp"
+#include "dosator/validation/validation.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Closed-form reference results for single contacts (independent of the engine's kernels).
 // Every function names its source: thesis equation, NOTES.md item or paper. SI units throughout.
 #pragma once
-#include "dosator/parameters.hpp"
+#include "dosator/contact/parameters.hpp"
 
 namespace dosator::analytic {
 

@@ -27,7 +27,7 @@
 //    mu_d level as for Hertz.
 //  * partner_fixed: the partner never moves; its mass enters m_eff (damping) only, i moves with F / m_i.
 #pragma once
-#include "dosator/contact_case.hpp"
+#include "dosator/process/contact_case.hpp"
 
 #include <string_view>
 #include <vector>

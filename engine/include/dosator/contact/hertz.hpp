@@ -2,7 +2,7 @@
 #pragma once
 #include "dosator/contact/kinematics.hpp"
 #include "dosator/contact/tangential.hpp"
-#include "dosator/parameters.hpp"
+#include "dosator/contact/parameters.hpp"
 
 #include <cmath>
 #include <numbers>

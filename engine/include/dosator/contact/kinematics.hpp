@@ -6,7 +6,7 @@
 //    v_n = relative_velocity . normal is negative while the pair approaches;
 //  - the returned force acts on i; the partner receives its negative (Newton's third law).
 #pragma once
-#include "dosator/vec3.hpp"
+#include "dosator/core/vec3.hpp"
 
 #include <cstdint>
 

@@ -2,7 +2,7 @@
 // (thesis Eq. 3-6; Luding's static-to-dynamic jump of Section 3.1.4 / NOTES item 4 when mu_d < mu_s).
 #pragma once
 #include "dosator/contact/kinematics.hpp"
-#include "dosator/parameters.hpp"
+#include "dosator/contact/parameters.hpp"
 
 namespace dosator {
 

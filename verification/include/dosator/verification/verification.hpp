@@ -14,7 +14,7 @@
 //     tolerance is the smaller of the two.
 #pragma once
 #include "dosator/analytic/analytic.hpp"
-#include "dosator/contact_runner.hpp"
+#include "dosator/process/contact_runner.hpp"
 
 #include <filesystem>
 #include <functional>

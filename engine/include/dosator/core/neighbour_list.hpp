@@ -1,0 +1,56 @@
+// Verlet half list built from a cell list, with per-pair contact history aligned with it.
+//
+// Pairs are owned by "slabs" (cell columns along x) so that the force loop can run on several threads
+// without atomics and still sum every particle's forces in an order that does not depend on the thread
+// count: slab s owns pairs whose particles lie in slabs s and s+1; even slabs run concurrently, then odd.
+// See ARCHITECTURE.md.
+#pragma once
+#include "dosator/core/box.hpp"
+#include "dosator/contact/kinematics.hpp"
+#include "dosator/core/particles.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace dosator {
+
+struct NeighbourList {
+  // CSR rows: partners of particle i are partner[row_start[i] .. row_start[i+1]).
+  std::vector<std::uint32_t> row_start;
+  std::vector<std::uint32_t> partner;
+  std::vector<ContactHistory> history; // aligned with `partner`
+  // Particles of slab s are the index range [slab_start[s], slab_start[s+1]) after sorting.
+  std::vector<std::uint32_t> slab_start;
+  std::vector<Vec3> position_at_build;
+  double skin = 0.0;
+  long builds = 0;
+
+  std::size_t slab_count() const { return slab_start.empty() ? 0 : slab_start.size() - 1; }
+  std::size_t pair_count() const { return partner.size(); }
+
+  // True when some particle has moved more than half the skin since the last build (or none was built).
+  bool needs_rebuild(const Particles& p) const;
+
+  // History of pair (i, j) as seen from i (spring of i relative to j), or nullptr if the pair is not listed.
+  // `flipped` is set when the stored orientation is (j, i), in which case the spring has the opposite sign.
+  const ContactHistory* find(std::uint32_t i, std::uint32_t j, bool& flipped) const;
+};
+
+struct CellGrid {
+  std::array<int, 3> cells{1, 1, 1};
+  Vec3 origin, cell_size;
+  int slab_count = 1; // along x; 1 = everything in one slab (small or odd periodic grids)
+};
+
+// Sorts particles spatially (cell order, x slowest) and rebuilds `list` for the sorted order, carrying
+// the history of every pair still listed over from the previous list. `new_to_old` receives the
+// permutation applied to the particles (callers permute per-particle state of their own with it).
+// Throws InputError if a periodic axis is shorter than 3 cutoffs (2 R_max + skin).
+void rebuild_neighbour_list(Particles& particles, const Box& box, double skin, NeighbourList& list,
+                            std::vector<std::uint32_t>& new_to_old);
+
+// Reference O(N^2) search used by the tests: all pairs with |x_i - x_j| < R_i + R_j + skin (minimum image).
+std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p, const Box& box,
+                                                                       double skin);
+
+} // namespace dosator

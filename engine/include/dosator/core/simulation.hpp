@@ -1,0 +1,136 @@
+// The DEM simulation: particles, box, walls, contact law, neighbour list and the velocity-Verlet step.
+// Process code (bed, dosator, measurements) lives outside and drives this class.
+#pragma once
+#include "dosator/core/box.hpp"
+#include "dosator/contact/contact_law.hpp"
+#include "dosator/core/neighbour_list.hpp"
+#include "dosator/contact/parameters.hpp"
+#include "dosator/core/particles.hpp"
+#include "dosator/core/walls.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace dosator {
+
+struct Material {
+  HertzParameters hertz;
+  LudingParameters luding;
+  double density = 1539.0; // [kg/m^3] Lactohale 100 (thesis 3.2.3)
+};
+
+struct SimulationSettings {
+  ContactModelKind model = ContactModelKind::luding;
+  double dt = 1e-7;          // [s]
+  Vec3 gravity{0, 0, -9.81}; // [m/s^2]
+  // Linear drag a = -drag_rate v [1/s]; drag_rate = |g| / v_terminal gives terminal velocity v_terminal
+  // (the bed settling of thesis 2.4.1). 0 = no drag.
+  double drag_rate = 0.0;
+  double skin = 0.0;         // Verlet skin [m]; 0 picks 0.2 of the smallest radius... see Simulation()
+  int threads = 0;           // 0 = OpenMP default
+};
+
+class Simulation {
+public:
+  Simulation(const Box& box, const SimulationSettings& settings, std::vector<Material> materials);
+
+  Particles& particles() { return particles_; }
+  const Particles& particles() const { return particles_; }
+  const Box& box() const { return box_; }
+  const SimulationSettings& settings() const { return settings_; }
+  const std::vector<Material>& materials() const { return materials_; }
+  const NeighbourList& neighbour_list() const { return list_; }
+
+  // Takes ownership; returns the wall index.
+  std::size_t add_wall(std::unique_ptr<Wall> wall);
+  std::size_t wall_count() const { return walls_.size(); }
+  const Wall& wall(std::size_t w) const { return *walls_[w]; }
+  // Total force exerted by the particles on wall w (all its contact slots) during the last force
+  // evaluation [N], and the part of it exerted through one slot (e.g. the piston face of the tube).
+  Vec3 wall_force(std::size_t w) const;
+  const Vec3& wall_slot_force(std::size_t w, int slot) const {
+    return slot_force_[wall_slot_base_[w] + static_cast<std::size_t>(slot)];
+  }
+  Wall& wall(std::size_t w) { return *walls_[w]; }
+  // History of particle i's contact with wall w, slot s.
+  const ContactHistory& wall_history(std::size_t w, int slot, std::size_t i) const;
+
+  // Validates materials, builds the neighbour list and evaluates the initial forces. Called by step()
+  // on first use; call it explicitly after adding particles to read forces at t = 0.
+  void prepare();
+  void step();
+  void run(long steps) {
+    for (long k = 0; k < steps; ++k) step();
+  }
+
+  double time() const { return time_; }
+  long step_count() const { return steps_; }
+  std::size_t contact_count() const { return contact_count_; } // touching pairs + wall contacts
+  std::size_t pair_contact_count() const { return pair_contact_count_; } // touching pairs alone
+  double kinetic_energy() const; // translational + rotational [J]
+
+  // Pair history as seen from i (zero when not listed); see NeighbourList::find.
+  ContactHistory pair_history(std::size_t i, std::size_t j) const;
+
+  // The complete dynamic state. Restoring a saved state into a simulation with the same settings,
+  // materials and walls continues bitwise identically to an uninterrupted run (checkpoints).
+  struct State {
+    Particles particles;
+    NeighbourList list;
+    std::vector<std::vector<ContactHistory>> wall_history; // [wall slot][particle]
+    double time = 0.0;
+    long steps = 0;
+  };
+  State state() const;
+  void restore(State s);
+  // Re-evaluates the forces of the current state without advancing time or the springs (after changing
+  // settings that enter the forces, e.g. switching the settling drag off or adding a wall).
+  void reevaluate_forces() { compute_forces(0.0); }
+  void set_drag_rate(double rate) { settings_.drag_rate = rate; }
+  // Removes the particles for which keep(i) is false (e.g. trimming a bed), keeping contact history of the
+  // remaining pairs; forces are re-evaluated.
+  template <class Keep>
+  void remove_particles_if_not(Keep keep);
+
+private:
+  void rebuild();
+  // spring_dt: the time over which the tangential springs advance (dt in a step, 0 when only re-evaluating).
+  void compute_forces(double spring_dt);
+  template <class Law>
+  void pair_forces(const std::vector<typename Law::Parameters>& table, double dt);
+  template <class Law>
+  void wall_forces(const std::vector<typename Law::Parameters>& table, double dt);
+
+  Box box_;
+  SimulationSettings settings_;
+  std::vector<Material> materials_;
+  Particles particles_;
+  NeighbourList list_;
+  std::vector<std::unique_ptr<Wall>> walls_;
+  std::vector<std::vector<ContactHistory>> wall_history_; // [wall slot][particle]
+  std::vector<std::size_t> wall_slot_base_;
+  // [wall][particle] bit s set while slot s holds (possibly non-zero) history: lets the wall loop skip
+  // far particles without touching their history. Derived from wall_history_ (refresh_wall_masks()).
+  std::vector<std::vector<std::uint8_t>> wall_touching_;
+  void refresh_wall_masks();
+  std::vector<Vec3> slot_force_; // [wall slot]
+  std::vector<Vec3> block_force_; // scratch of wall_forces, kept to avoid an allocation per step
+  void remove_particles(const std::vector<std::uint8_t>& keep);
+  std::vector<HertzPairParameters> hertz_pairs_, hertz_walls_;   // [m_i * M + m_j]
+  std::vector<LudingPairParameters> luding_pairs_, luding_walls_;
+  std::vector<std::uint32_t> new_to_old_;
+  bool prepared_ = false;
+  double time_ = 0.0;
+  long steps_ = 0;
+  std::size_t contact_count_ = 0;
+  std::size_t pair_contact_count_ = 0;
+};
+
+template <class Keep>
+void Simulation::remove_particles_if_not(Keep keep) {
+  std::vector<std::uint8_t> flags(particles_.size());
+  for (std::size_t i = 0; i < flags.size(); ++i) flags[i] = keep(i) ? 1 : 0;
+  remove_particles(flags);
+}
+
+} // namespace dosator

@@ -1,0 +1,57 @@
+// Walls: anything a sphere can touch that is not a particle. A wall reports up to max_contacts() contact
+// points for a sphere, each in a fixed slot so that contact history stays attached to the same surface
+// feature (the dosator tube will have an inner face, an outer face, a rim and two edges).
+#pragma once
+#include "dosator/core/vec3.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace dosator {
+
+struct WallContact {
+  Vec3 normal;            // unit, from the wall towards the sphere centre
+  double overlap = 0.0;   // [m], > 0 in contact
+  Vec3 surface_velocity;  // velocity of the wall material at the contact point [m/s]
+};
+
+class Wall {
+public:
+  virtual ~Wall() = default;
+  virtual int max_contacts() const = 0; // at most 8
+  // Cheap bounding test: false guarantees that no slot touches the sphere (skips the per-slot tests).
+  virtual bool may_touch(const Vec3& /*centre*/, double /*radius*/) const { return true; }
+  // Writes the contact of slot `slot` for a sphere (centre, radius); returns false when not touching.
+  virtual bool contact(int slot, const Vec3& centre, double radius, WallContact& out) const = 0;
+  // Prescribed motion: place the wall where it is at time t (a function of t alone, so that a run resumed
+  // from a checkpoint sees exactly the same wall).
+  virtual void move_to(double t) = 0;
+
+  std::uint16_t material = 0; // index into the material table; the particles' material by default
+  std::string name = "wall";
+};
+
+// Infinite plane through `point` with unit `normal` (pointing into the domain), translating at `velocity`.
+class PlaneWall final : public Wall {
+public:
+  PlaneWall(const Vec3& point, const Vec3& normal, const Vec3& velocity = {});
+  int max_contacts() const override { return 1; }
+  bool contact(int /*slot*/, const Vec3& centre, double radius, WallContact& out) const override {
+    const double distance = dot(centre - point_, normal_);
+    const double overlap = radius - distance;
+    if (!(overlap > 0.0)) return false;
+    out.normal = normal_;
+    out.overlap = overlap;
+    out.surface_velocity = velocity_;
+    return true;
+  }
+  void move_to(double t) override { point_ = origin_ + t * velocity_; }
+  const Vec3& point() const { return point_; }
+  const Vec3& normal() const { return normal_; }
+
+private:
+  Vec3 origin_, point_, normal_, velocity_;
+};
+
+} // namespace dosator

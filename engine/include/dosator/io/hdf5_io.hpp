@@ -1,0 +1,185 @@
+// HDF5 output and input: a small RAII layer over the HDF5 C API, trace files (time series of named
+// quantities) and bed / checkpoint files (the complete Simulation::State). Layouts: docs/file-formats.md.
+//
+// Every HDF5 failure becomes an exception naming the file and the object (HDF5's own error printing is
+// switched off). Writers are atomic: the file is built as `path.tmp.<pid>`, closed, flushed to disk and
+// renamed over `path`; on failure the temporary file is removed and `path` is left untouched. Readers
+// throw InputError (naming the file) for anything that is not a readable dosator file of the expected kind.
+//
+// This header does not include <hdf5.h>: identifiers are held as std::int64_t (hid_t in HDF5 >= 1.10).
+#pragma once
+#include "dosator/core/simulation.hpp"
+#include "dosator/core/vec3.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace dosator {
+
+namespace h5 {
+
+// A failure of the HDF5 library or of the file system while reading or writing; the message names the
+// file and the object ("out.h5: /particles/position: cannot write").
+class Error : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+// Number of HDF5 objects (files, groups, datasets, attributes, committed types) open in this process; 0 when
+// every File and its objects have been closed (a check for handle leaks).
+std::int64_t open_object_count();
+
+// Owns one HDF5 identifier (file, group, dataset, attribute, dataspace, datatype or property list) and
+// closes it with the matching H5?close in the destructor. Move-only. `file` and `object` are kept for
+// messages only.
+class Handle {
+public:
+  Handle() = default;
+  Handle(std::int64_t id, std::string file, std::string object);
+  ~Handle();
+  Handle(Handle&& o) noexcept;
+  Handle& operator=(Handle&& o) noexcept;
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+
+  std::int64_t id() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+  const std::string& file() const { return file_; }
+  const std::string& object() const { return object_; }
+  // Closes now and throws Error if HDF5 reports a failure (the destructor ignores failures).
+  void close();
+  // Throws Error("<file>: <object>: <what>").
+  [[noreturn]] void fail(const std::string& what) const;
+
+private:
+  std::int64_t id_ = -1;
+  std::string file_, object_;
+};
+
+enum class AttributeKind { text, real, integer, other };
+
+// A group, dataset or file (= its root group): something that carries attributes. Scalar attributes
+// only; strings are variable-length UTF-8.
+class Object : public Handle {
+public:
+  using Handle::Handle;
+  void set_string_attribute(const std::string& name, const std::string& value) const;
+  void set_double_attribute(const std::string& name, double value) const;
+  void set_int64_attribute(const std::string& name, std::int64_t value) const;
+  void set_uint64_attribute(const std::string& name, std::uint64_t value) const;
+
+  bool has_attribute(const std::string& name) const;
+  std::vector<std::string> attribute_names() const; // in name order
+  AttributeKind attribute_kind(const std::string& name) const;
+  // Readers throw Error when the attribute is missing or of another kind (an integer attribute may be
+  // read as double when it is exactly representable; nothing else is converted).
+  std::string string_attribute(const std::string& name) const;
+  double double_attribute(const std::string& name) const;
+  std::int64_t int64_attribute(const std::string& name) const;
+  std::uint64_t uint64_attribute(const std::string& name) const;
+};
+
+class Dataset : public Object {
+public:
+  using Object::Object;
+  std::vector<std::uint64_t> shape() const;
+  // Readers check the stored type (class, size and sign must match exactly, no conversion) and the shape
+  // (1-D, or N x 3 for read_vec3), and throw Error otherwise.
+  std::vector<double> read_double() const;
+  std::vector<std::int64_t> read_int64() const;
+  std::vector<std::uint64_t> read_uint64() const;
+  std::vector<std::uint32_t> read_uint32() const;
+  std::vector<std::uint16_t> read_uint16() const;
+  std::vector<std::uint8_t> read_uint8() const;
+  std::vector<Vec3> read_vec3() const;
+};
+
+class Group : public Object {
+public:
+  using Object::Object;
+  // Creates a sub-group; with track_order, link_names() lists its members in creation order.
+  Group create_group(const std::string& name, bool track_order = false) const;
+  Group open_group(const std::string& name) const;
+  Dataset open_dataset(const std::string& name) const;
+  bool has_link(const std::string& name) const;
+  // Member names, in creation order where the group tracks it, else in name order.
+  std::vector<std::string> link_names() const;
+
+  // 1-D datasets (N x 3 for Vec3), little-endian file types. Datasets of more than
+  // `compression_threshold` elements are chunked with shuffle + deflate (level 6).
+  Dataset write(const std::string& name, const std::vector<double>& v) const;
+  Dataset write(const std::string& name, const std::vector<std::int64_t>& v) const;
+  Dataset write(const std::string& name, const std::vector<std::uint64_t>& v) const;
+  Dataset write(const std::string& name, const std::vector<std::uint32_t>& v) const;
+  Dataset write(const std::string& name, const std::vector<std::uint16_t>& v) const;
+  Dataset write(const std::string& name, const std::vector<std::uint8_t>& v) const;
+  Dataset write(const std::string& name, const std::vector<Vec3>& v) const;
+
+  static constexpr std::size_t compression_threshold = 512; // elements (N x 3 counts 3 N)
+};
+
+// An HDF5 file; as an Object/Group it is its root group "/".
+class File : public Group {
+public:
+  File() = default;
+  // Creates (truncates) `path`. `display` names the file in messages (e.g. the final name of a temporary
+  // file); empty = path. Closing fails if an object of the file is still open (H5F_CLOSE_SEMI).
+  static File create(const std::filesystem::path& path, const std::string& display = {});
+  // Opens an existing file read-only.
+  static File open(const std::filesystem::path& path);
+  using Group::Group;
+};
+
+} // namespace h5
+
+// Writes an HDF5 file atomically: `write` fills a new file created at `path.tmp.<pid>`, which is then closed,
+// fsync'ed and renamed over `path`. On any exception the temporary file is removed, `path` is untouched
+// and the exception propagates. All handles opened by `write` must be closed when it returns.
+void write_hdf5_atomically(const std::filesystem::path& path, const std::function<void(h5::File&)>& write);
+
+// ---- trace files ------------------------------------------------------------------------------------------
+
+// A time series: columns[k] holds the values of quantity names[k]; all columns have the same length.
+// Names: printable ASCII without '/', ',', '"' or spaces, not "." or "..", unique.
+struct Trace {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+  std::map<std::string, std::string> units;                 // name -> unit (optional, per column)
+  std::map<std::string, std::string> text_attributes;       // e.g. config (complete TOML), program_version
+  std::map<std::string, double> number_attributes;          // e.g. dt, seed (store seeds > 2^53 as text)
+
+  // Appends a column; returns its index.
+  std::size_t add(const std::string& name, std::vector<double> values, const std::string& unit = {});
+  // The column of `name`; throws std::out_of_range naming it when absent.
+  const std::vector<double>& column(const std::string& name) const;
+};
+
+// /trace/<name> datasets (in column order), `units` attributes on them, the attributes on the root.
+// Root attributes "format" and "format_version" are reserved; "program_version" defaults to dosator's
+// version. Throws std::invalid_argument for an inconsistent Trace, h5::Error / std::runtime_error on I/O.
+void write_trace(const std::filesystem::path& path, const Trace& trace);
+// Throws InputError naming the file if it is missing, not HDF5, or not a dosator trace.
+Trace read_trace(const std::filesystem::path& path);
+// CSV: header line = names, then one row per sample, %.17g (exact round trip), atomic.
+void write_trace_csv(const std::filesystem::path& path, const Trace& trace);
+
+// ---- bed / checkpoint files -------------------------------------------------------------------------------
+
+// Stores every member of the state exactly: restore(read_state(path)) continues bitwise identically to
+// the simulation that wrote it. Root attributes "format", "format_version", "time", "steps" are reserved
+// (std::invalid_argument); "program_version" defaults to dosator's version.
+void write_state(const std::filesystem::path& path, const Simulation::State& s,
+                 const std::map<std::string, std::string>& text_attributes = {},
+                 const std::map<std::string, double>& number_attributes = {});
+// Throws InputError naming the file if it is missing, not HDF5, not a dosator state file, or inconsistent
+// (array lengths, CSR indices). The attributes other than the reserved ones go to *_out when given.
+Simulation::State read_state(const std::filesystem::path& path,
+                             std::map<std::string, std::string>* text_out = nullptr,
+                             std::map<std::string, double>* numbers_out = nullptr);
+
+} // namespace dosator

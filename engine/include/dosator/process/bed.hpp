@@ -1,0 +1,74 @@
+// Powder-bed creation (thesis 2.4.1): random non-overlapping insertion of the size distribution in a box
+// periodic in x and y, every particle started at -v_set with a linear drag that limits its speed to
+// v_set, settled onto the floor until the kinetic energy falls below a threshold, then trimmed to the
+// bed height h by deleting the particles whose centre lies above it.
+#pragma once
+#include "dosator/process/packing.hpp"
+#include "dosator/core/simulation.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace dosator {
+
+struct BedConfig {
+  ContactModelKind model = ContactModelKind::luding;
+  Material material;              // particles and floor (the floor may get its own table: floor_material)
+  Material floor_material;
+  double box_x = 6e-3, box_y = 6e-3; // periodic box sides [m]
+  SizeDistribution size_distribution = thesis_size_distribution();
+  double height = 5e-3;           // bed height h after trimming [m]
+  long count = 0;                 // particles to insert; 0 = estimate from height and fill_factor
+  double fill_factor = 1.2;       // inserted volume over the trimmed bed's (at solid fraction 0.55)
+  double insertion_solid_fraction = 0.30; // random sequential insertion packs up to ~0.38
+  double settling_velocity = 0.8; // v_set [m/s]: initial -z velocity and terminal velocity of the drag
+  double dt = 1e-7;               // [s]
+  double settle_rms_speed = 2e-3; // settled when sqrt(2 KE_trans / sum m) < this [m/s]
+  double max_settle_time = 0.5;   // give up (error) after this simulated time [s]
+  long check_every = 2000;        // steps between kinetic-energy checks and progress lines
+  std::uint64_t seed = 1;
+  int threads = 0;
+  bool force_dt = false;
+  std::string source = "bed";     // file name for messages
+  std::string toml_text;          // the complete configuration, stored with the bed
+};
+
+// Reads BED.toml (see docs/bed-and-dose.md); unknown keys and bad values throw InputError.
+BedConfig load_bed_config(const std::filesystem::path& file, const std::vector<std::string>& overrides);
+
+struct SlabDensity {
+  double z_lo, z_hi;     // [m]
+  double solid_fraction; // particle volume inside the slab (exact sphere-slab intersection) / slab volume
+};
+
+struct BedReport {
+  std::size_t inserted = 0, kept = 0;
+  double settle_time = 0;   // simulated [s]
+  long steps = 0;
+  double bulk_density = 0;  // mass of the kept particles / (box area x h) [kg/m^3]
+  double solid_fraction = 0; // particle volume below h / (box area x h)
+  std::vector<SlabDensity> slabs;
+  double wall_seconds = 0;
+  std::string describe() const;
+};
+
+// Progress callback: (simulated time, rms speed, particle-steps per second).
+using BedProgress = std::function<void(double, double, double)>;
+
+// Creates the bed; returns the simulation (box, floor wall, settled and trimmed particles with history).
+Simulation create_bed(const BedConfig& c, BedReport& report, const BedProgress& progress = {});
+
+// Solid fraction profile of the particles between z = 0 and `height` in slabs of `slab` thickness.
+std::vector<SlabDensity> solid_fraction_profile(const Particles& p, double area, double height, double slab);
+
+// Volume of a sphere (centre height zc, radius r) below the plane z [m^3]; exact (spherical cap).
+double sphere_volume_below(double zc, double r, double z);
+
+// Builds the simulation a bed lives in (periodic x, y; floor at z = 0) from its configuration.
+Simulation make_bed_simulation(ContactModelKind model, const Material& particles, const Material& floor,
+                               double box_x, double box_y, const SimulationSettings& settings);
+
+} // namespace dosator

@@ -1,0 +1,77 @@
+// One dosing run (thesis 2.4.1-2.4.2): a settled bed is loaded, the dosator tube dips from z0 = h + 1 mm
+// to the gap z_e and withdraws to z0 (Eq. 26-30), and the measurements of the trace are recorded every
+// N steps. Long runs checkpoint, resume bitwise identically and stop cleanly on SIGINT/SIGTERM.
+#pragma once
+#include "dosator/process/tube.hpp"
+#include "dosator/io/hdf5_io.hpp"
+#include "dosator/process/motion.hpp"
+#include "dosator/core/simulation.hpp"
+
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace dosator {
+
+struct DoseConfig {
+  ContactModelKind model = ContactModelKind::luding;
+  Material material, floor_material, tube_material; // density comes from the bed
+  double dt = 1e-7;
+  int threads = 0;
+  bool force_dt = false;
+  // process
+  double machine_speed = 2500; // n [capsules/hour]
+  double gap = 0.6e-3;         // z_e [m] (thesis Section 4 reference value; NOTES item 6)
+  double start_height = 0;     // z0 [m]; 0 = bed height + 1 mm (thesis 2.4.2)
+  MotionKind profile = MotionKind::sinusoidal;
+  double constant_speed = 0;   // [m/s] for profile = "constant_speed"
+  double mean_speed = 0;       // v_bar [m/s]; 0 = 1.43e-4 m/s per cph (Table 1)
+  double settle_after = 0;     // extra simulated time at z0 after the withdrawal [s]
+  TubeGeometry tube;           // axis at the box centre; length 0 = long enough to stay above the bed
+  // output
+  long output_every = 500;     // steps between trace samples
+  long snapshot_every = 0;     // steps between ParaView snapshots (0 = none)
+  std::string snapshot_dir;    // default: <trace>.snapshots
+  double checkpoint_minutes = 10;
+  std::string source = "run", toml_text;
+};
+
+DoseConfig load_dose_config(const std::filesystem::path& file, const std::vector<std::string>& overrides);
+
+struct DoseProgress {
+  double time, end_time, tube_z, mass, rate, eta_seconds;
+};
+
+struct DoseOptions {
+  bool resume = false;
+  std::filesystem::path checkpoint;   // default: <trace>.checkpoint.h5
+  std::function<void(const DoseProgress&)> progress;
+  const std::atomic<bool>* stop = nullptr; // set by a signal handler: checkpoint, partial trace, return
+  double progress_seconds = 2.0;
+};
+
+struct DoseOutcome {
+  Trace trace;
+  bool interrupted = false;
+  double final_mass = 0;       // [kg] in the chamber at the end
+  std::size_t particles = 0;
+  long steps = 0;
+  double wall_seconds = 0;
+  MotionProfile motion;
+};
+
+// The trace is written to `out` (atomically) at the end, and as a valid partial trace at every
+// checkpoint and on interruption.
+DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed, const std::filesystem::path& out,
+                     const DoseOptions& options);
+
+// Reads one material table set ([hertz] or [luding], and an optional [<wall_table>.hertz|luding] override
+// for a wall) — shared by the bed and dose readers.
+class ConfigReader;
+void read_model_and_materials(ConfigReader& r, ContactModelKind& model, Material& particles, Material& wall,
+                              const std::string& wall_table);
+void read_material_tables(ConfigReader& r, ContactModelKind model, Material& m, const std::string& prefix);
+
+} // namespace dosator

@@ -1,0 +1,366 @@
+#include "dosator/core/simulation.hpp"
+
+#include "dosator/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <omp.h>
+#include <sstream>
+
+namespace dosator {
+
+Simulation::Simulation(const Box& box, const SimulationSettings& settings, std::vector<Material> materials)
+    : box_(box), settings_(settings), materials_(std::move(materials)) {
+  if (materials_.empty()) throw InputError("simulation: at least one material is required");
+  require_positive(settings_.dt, "simulation", "dt");
+  require_non_negative(settings_.drag_rate, "simulation", "drag_rate");
+  require_non_negative(settings_.skin, "simulation", "skin");
+  for (int a = 0; a < 3; ++a)
+    if (box_.periodic[a] && !(box_.hi[a] > box_.lo[a]))
+      throw InputError(std::string("box: periodic axis ") + "xyz"[a] + " needs hi > lo");
+  if (settings_.threads > 0) omp_set_num_threads(settings_.threads);
+}
+
+std::size_t Simulation::add_wall(std::unique_ptr<Wall> wall) {
+  if (wall->material >= materials_.size())
+    throw InputError("wall '" + wall->name + "': material index " + std::to_string(wall->material) +
+                     " is not defined");
+  walls_.push_back(std::move(wall));
+  prepared_ = false;
+  return walls_.size() - 1;
+}
+
+const ContactHistory& Simulation::wall_history(std::size_t w, int slot, std::size_t i) const {
+  return wall_history_[wall_slot_base_[w] + static_cast<std::size_t>(slot)][i];
+}
+
+ContactHistory Simulation::pair_history(std::size_t i, std::size_t j) const {
+  bool flipped = false;
+  const ContactHistory* h =
+      list_.find(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), flipped);
+  if (h == nullptr) return {};
+  ContactHistory out = *h;
+  if (flipped) out.spring = -out.spring;
+  return out;
+}
+
+void Simulation::prepare() {
+  const std::size_t m = materials_.size();
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::string ctx = "material " + std::to_string(k);
+    require_positive(materials_[k].density, ctx, "density");
+    if (settings_.model == ContactModelKind::hertz) validate(materials_[k].hertz, ctx + " [hertz]");
+    else validate(materials_[k].luding, ctx + " [luding]");
+  }
+  for (std::uint16_t mat : particles_.material)
+    if (mat >= m) throw InputError("particle: material index " + std::to_string(mat) + " is not defined");
+  hertz_pairs_.assign(m * m, {});
+  hertz_walls_.assign(m * m, {});
+  luding_pairs_.assign(m * m, {});
+  luding_walls_.assign(m * m, {});
+  for (std::size_t a = 0; a < m; ++a)
+    for (std::size_t b = 0; b < m; ++b) {
+      const double rho = 0.5 * (materials_[a].density + materials_[b].density);
+      hertz_pairs_[a * m + b] = mix_hertz(materials_[a].hertz, materials_[b].hertz, false, rho);
+      hertz_walls_[a * m + b] = mix_hertz(materials_[a].hertz, materials_[b].hertz, true, materials_[a].density);
+      luding_pairs_[a * m + b] = mix_luding(materials_[a].luding, materials_[b].luding, false);
+      luding_walls_[a * m + b] = mix_luding(materials_[a].luding, materials_[b].luding, true);
+    }
+  if (settings_.skin == 0.0) {
+    // Default skin: a quarter of the smallest radius. Rebuilds then happen about every
+    // (r_min / 8) / (v_max dt) steps, e.g. every ~80 steps at 0.8 m/s, dt = 1e-7 s, r_min = 50 um.
+    double r_min = std::numeric_limits<double>::infinity();
+    for (double r : particles_.radius) r_min = std::min(r_min, r);
+    settings_.skin = std::isfinite(r_min) ? 0.25 * r_min : 0.0;
+  }
+  wall_slot_base_.clear();
+  std::size_t slots = 0;
+  for (const auto& w : walls_) {
+    if (w->max_contacts() < 1 || w->max_contacts() > 8)
+      throw InputError("wall '" + w->name + "': 1 to 8 contact slots are supported");
+    wall_slot_base_.push_back(slots);
+    slots += static_cast<std::size_t>(w->max_contacts());
+  }
+  slot_force_.assign(slots, Vec3{});
+  wall_history_.resize(slots);
+  for (auto& h : wall_history_) h.resize(particles_.size());
+  list_ = NeighbourList{};
+  prepared_ = true;
+  rebuild();
+  // Forces at t = 0 for the first half kick. The springs must not advance here (spring_dt = 0): the
+  // first step's evaluation adds the first displacement; doing it twice would be a first-order error.
+  compute_forces(0.0);
+}
+
+void Simulation::rebuild() {
+  rebuild_neighbour_list(particles_, box_, settings_.skin, list_, new_to_old_);
+  std::vector<ContactHistory> scratch;
+  for (auto& h : wall_history_) {
+    h.resize(particles_.size());
+    scratch.resize(h.size());
+    for (std::size_t k = 0; k < h.size(); ++k) scratch[k] = h[new_to_old_[k]];
+    h.swap(scratch);
+  }
+  refresh_wall_masks();
+}
+
+void Simulation::refresh_wall_masks() {
+  const std::size_t n = particles_.size();
+  wall_touching_.assign(walls_.size(), std::vector<std::uint8_t>(n, 0));
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    for (int s = 0; s < walls_[w]->max_contacts(); ++s) {
+      const auto& hist = wall_history_[wall_slot_base_[w] + static_cast<std::size_t>(s)];
+      for (std::size_t i = 0; i < n; ++i) {
+        const ContactHistory& h = hist[i];
+        if (h.delta_max != 0.0 || h.sliding != 0 || !(h.spring == Vec3{}))
+          wall_touching_[w][i] |= static_cast<std::uint8_t>(1u << s);
+      }
+    }
+}
+
+void Simulation::step() {
+  if (!prepared_) prepare();
+  const double dt = settings_.dt, half = 0.5 * dt;
+  const Vec3 g = settings_.gravity;
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  // Velocity Verlet, kick-drift-kick (as LIGGGHTS' fix nve/sphere). Velocity-dependent forces (damping,
+  // drag) are evaluated with the half-step velocity; the tangential spring increment v_t dt with it is
+  // the exact midpoint displacement.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double im = p.inverse_mass[i];
+    const Vec3 acc = im * p.force[i] + (im > 0.0 ? g : Vec3{});
+    p.velocity[i] += half * acc;
+    p.angular_velocity[i] += (half * p.inverse_inertia[i]) * p.torque[i];
+    p.position[i] += dt * p.velocity[i];
+  }
+  ++steps_;
+  time_ = static_cast<double>(steps_) * dt; // no drift from summing dt
+  for (auto& w : walls_) w->move_to(time_);
+  if (list_.needs_rebuild(p)) rebuild();
+  compute_forces(dt);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double im = p.inverse_mass[i];
+    const Vec3 acc = im * p.force[i] + (im > 0.0 ? g : Vec3{});
+    p.velocity[i] += half * acc;
+    p.angular_velocity[i] += (half * p.inverse_inertia[i]) * p.torque[i];
+  }
+}
+
+void Simulation::compute_forces(double spring_dt) {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  const double drag = settings_.drag_rate;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.force[i] = (-drag * p.mass[i]) * p.velocity[i];
+    p.torque[i] = {};
+  }
+  if (settings_.model == ContactModelKind::hertz) {
+    pair_forces<HertzLaw>(hertz_pairs_, spring_dt);
+    wall_forces<HertzLaw>(hertz_walls_, spring_dt);
+  } else {
+    pair_forces<LudingLaw>(luding_pairs_, spring_dt);
+    wall_forces<LudingLaw>(luding_walls_, spring_dt);
+  }
+}
+
+template <class Law>
+void Simulation::pair_forces(const std::vector<typename Law::Parameters>& table, double dt) {
+  Particles& p = particles_;
+  NeighbourList& list = list_;
+  const std::size_t m = materials_.size();
+  const Vec3 half = box_.half_length(), full = box_.full_length();
+  const std::size_t slabs = list.slab_count();
+  std::size_t touching = 0;
+  // Two phases: even slabs, then odd slabs. A slab's rows touch only its own and the next slab's
+  // particles, so slabs of one phase never write the same particle, and each particle's sum order is
+  // fixed by the list alone (bitwise identical results for any thread count). Static schedule: a thread
+  // gets the same block of slabs in both phases, i.e. about the particles it owns in the integration loops
+  // (sorted by x), so particle data stays in its core's cache. Measured on 42,124 particles (2 cores):
+  // 2 threads 10.0 -> 13.4 M particle-steps/s against schedule(dynamic, 1) (bench/RESULTS.md).
+  for (std::size_t phase = 0; phase < 2; ++phase) {
+#pragma omp parallel for schedule(static) reduction(+ : touching)
+    for (std::size_t s = phase; s < slabs; s += 2) {
+      for (std::uint32_t i = list.slab_start[s]; i < list.slab_start[s + 1]; ++i) {
+        const Vec3 xi = p.position[i], vi = p.velocity[i], wi = p.angular_velocity[i];
+        const double ri = p.radius[i], mi = p.mass[i];
+        const std::size_t row_material = p.material[i] * m;
+        Vec3 fi{}, ti{};
+        for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+          const std::uint32_t j = list.partner[e];
+          const Vec3 d = minimum_image(xi - p.position[j], half, full);
+          const double rj = p.radius[j];
+          const double sum_r = ri + rj;
+          const double dist2 = dot(d, d);
+          ContactHistory& h = list.history[e];
+          if (dist2 >= sum_r * sum_r) {
+            h = ContactHistory{}; // the pair separated: history is dropped
+            continue;
+          }
+          ++touching;
+          const PairKinematics k = pair_kinematics(d, std::sqrt(dist2), ri, rj, mi, p.mass[j], vi, wi,
+                                                   p.velocity[j], p.angular_velocity[j]);
+          const ContactForce c = Law::evaluate(k, table[row_material + p.material[j]], h, dt);
+          const Vec3 lever = cross(k.normal, c.tangential); // torque_i = -r_i n x F_t, torque_j = -r_j n x F_t
+          fi += c.force;
+          ti -= ri * lever;
+          p.force[j] -= c.force;
+          p.torque[j] -= rj * lever;
+        }
+        p.force[i] += fi;
+        p.torque[i] += ti;
+      }
+    }
+  }
+  contact_count_ = touching;
+  pair_contact_count_ = touching;
+}
+
+template <class Law>
+void Simulation::wall_forces(const std::vector<typename Law::Parameters>& table, double dt) {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  const std::size_t m = materials_.size();
+  // Wall totals are summed over fixed blocks of particles, then the blocks in order, so the sum does not
+  // depend on the thread count.
+  constexpr std::size_t block = 1024;
+  const std::size_t blocks = (n + block - 1) / block;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const Wall& wall = *walls_[w];
+    const std::size_t slots = static_cast<std::size_t>(wall.max_contacts());
+    const std::size_t base = wall_slot_base_[w];
+    std::vector<Vec3>& block_force = block_force_;
+    block_force.assign(blocks * slots, Vec3{});
+    std::size_t touching = 0;
+#pragma omp parallel for schedule(static) reduction(+ : touching)
+    for (std::size_t b = 0; b < blocks; ++b) {
+      for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
+        std::uint8_t& mask = wall_touching_[w][i];
+        if (!wall.may_touch(p.position[i], p.radius[i])) {
+          for (std::size_t s = 0; mask != 0 && s < slots; ++s)
+            if ((mask >> s) & 1u) wall_history_[base + s][i] = ContactHistory{};
+          mask = 0;
+          continue;
+        }
+        for (std::size_t s = 0; s < slots; ++s) {
+          ContactHistory& h = wall_history_[base + s][i];
+          const auto bit = static_cast<std::uint8_t>(1u << s);
+          WallContact wc;
+          if (!wall.contact(static_cast<int>(s), p.position[i], p.radius[i], wc)) {
+            if (mask & bit) h = ContactHistory{}; // separated: history is dropped
+            mask = static_cast<std::uint8_t>(mask & ~bit);
+            continue;
+          }
+          mask |= bit;
+          ++touching;
+          PairKinematics k;
+          k.normal = wc.normal;
+          k.overlap = wc.overlap;
+          k.effective_radius = p.radius[i]; // R_wall = infinity (Eq. 7)
+          k.effective_mass = p.mass[i];     // m_wall = infinity (Eq. 8)
+          k.relative_velocity = contact_relative_velocity(p.velocity[i], p.angular_velocity[i], p.radius[i],
+                                                          wc.surface_velocity, Vec3{}, 0.0, wc.normal);
+          const ContactForce c =
+              Law::evaluate(k, table[p.material[i] * m + wall.material], h, dt);
+          p.force[i] += c.force;
+          p.torque[i] -= p.radius[i] * cross(wc.normal, c.tangential);
+          block_force[b * slots + s] -= c.force;
+        }
+      }
+    }
+    for (std::size_t s = 0; s < slots; ++s) {
+      Vec3 sum{};
+      for (std::size_t b = 0; b < blocks; ++b) sum += block_force[b * slots + s];
+      slot_force_[base + s] = sum;
+    }
+    contact_count_ += touching;
+  }
+}
+
+Vec3 Simulation::wall_force(std::size_t w) const {
+  Vec3 sum{};
+  for (int s = 0; s < walls_[w]->max_contacts(); ++s) sum += wall_slot_force(w, s);
+  return sum;
+}
+
+Simulation::State Simulation::state() const {
+  return State{particles_, list_, wall_history_, time_, steps_};
+}
+
+void Simulation::restore(State s) {
+  if (!prepared_) prepare();
+  if (s.wall_history.size() != wall_history_.size())
+    throw InputError("checkpoint: it has " + std::to_string(s.wall_history.size()) +
+                     " wall contact slots, this run has " + std::to_string(wall_history_.size()));
+  particles_ = std::move(s.particles);
+  list_ = std::move(s.list);
+  wall_history_ = std::move(s.wall_history);
+  refresh_wall_masks();
+  time_ = s.time;
+  steps_ = s.steps;
+  for (auto& w : walls_) w->move_to(time_);
+  // The saved forces are those of the last step; recomputing them would advance the tangential springs
+  // a second time, so they are kept as saved.
+}
+
+void Simulation::remove_particles(const std::vector<std::uint8_t>& keep) {
+  if (!prepared_) prepare();
+  const std::size_t n = particles_.size();
+  std::vector<std::uint32_t> kept; // new -> old
+  std::vector<std::uint32_t> old_to_new(n, UINT32_MAX);
+  for (std::size_t i = 0; i < n; ++i)
+    if (keep[i]) {
+      old_to_new[i] = static_cast<std::uint32_t>(kept.size());
+      kept.push_back(static_cast<std::uint32_t>(i));
+    }
+  // Compact the particle arrays (permute with a shorter index list).
+  Particles& p = particles_;
+  auto compact = [&](auto& v) {
+    std::decay_t<decltype(v)> out(kept.size());
+    for (std::size_t k = 0; k < kept.size(); ++k) out[k] = v[kept[k]];
+    v.swap(out);
+  };
+  compact(p.position);
+  compact(p.velocity);
+  compact(p.angular_velocity);
+  compact(p.force);
+  compact(p.torque);
+  compact(p.radius);
+  compact(p.mass);
+  compact(p.inverse_mass);
+  compact(p.inverse_inertia);
+  compact(p.material);
+  compact(p.id);
+  for (auto& h : wall_history_) compact(h);
+  refresh_wall_masks();
+  // Rebuild the pair list over the survivors, carrying the history of surviving pairs.
+  NeighbourList old = std::move(list_);
+  list_ = NeighbourList{};
+  rebuild();
+  for (std::uint32_t i = 0; i < particles_.size(); ++i)
+    for (std::uint32_t e = list_.row_start[i]; e < list_.row_start[i + 1]; ++e) {
+      const std::uint32_t a = kept[new_to_old_[i]], b = kept[new_to_old_[list_.partner[e]]];
+      bool flipped = false;
+      if (const ContactHistory* h = old.find(a, b, flipped)) {
+        list_.history[e] = *h;
+        if (flipped) list_.history[e].spring = -h->spring;
+      }
+    }
+  compute_forces(0.0); // no spring increment: time does not advance here
+}
+
+double Simulation::kinetic_energy() const {
+  const Particles& p = particles_;
+  double e = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    e += 0.5 * p.mass[i] * dot(p.velocity[i], p.velocity[i]);
+    if (p.inverse_inertia[i] > 0.0)
+      e += 0.5 / p.inverse_inertia[i] * dot(p.angular_velocity[i], p.angular_velocity[i]);
+  }
+  return e;
+}
+
+} // namespace dosator

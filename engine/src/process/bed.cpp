@@ -1,0 +1,284 @@
+#include "dosator/process/bed.hpp"
+
+#include "dosator/process/dose.hpp"
+
+#include "dosator/io/config.hpp"
+#include "dosator/error.hpp"
+#include "dosator/core/timestep.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+namespace dosator {
+
+void read_material_tables(ConfigReader& r, ContactModelKind model, Material& m, const std::string& prefix) {
+  const std::string h = prefix + "hertz.", l = prefix + "luding.";
+  if (model == ContactModelKind::hertz) {
+    m.hertz.youngs_modulus = r.number(h + "youngs_modulus", m.hertz.youngs_modulus);
+    m.hertz.poisson_ratio = r.number(h + "poisson_ratio", m.hertz.poisson_ratio);
+    m.hertz.restitution = r.number(h + "restitution", m.hertz.restitution);
+    m.hertz.friction = r.number(h + "friction", m.hertz.friction);
+    m.hertz.bond_number = r.number(h + "bond_number", m.hertz.bond_number);
+    validate(m.hertz, r.context(prefix + "hertz"));
+  } else {
+    LudingParameters& p = m.luding;
+    p.k1 = r.number(l + "k1", p.k1);
+    p.k2max = r.number(l + "k2max", p.k2max);
+    p.kc = r.number(l + "kc", p.kc);
+    p.phi_f = r.number(l + "phi_f", p.phi_f);
+    p.f0 = r.number(l + "f0", p.f0);
+    p.restitution = r.number(l + "restitution", p.restitution);
+    p.mu_s = r.number(l + "mu_s", p.mu_s);
+    p.mu_d = r.number(l + "mu_d", p.mu_d);
+    p.f_k = r.number(l + "f_k", p.f_k);
+    p.f_gamma = r.number(l + "f_gamma", p.f_gamma);
+    p.slip_variant = r.choice(l + "slip_variant", to_string(p.slip_variant), {"liggghts", "hold"}) == "hold"
+                         ? SlipVariant::hold
+                         : SlipVariant::liggghts;
+    validate(p, r.context(prefix + "luding"));
+  }
+}
+
+void read_model_and_materials(ConfigReader& r, ContactModelKind& model, Material& particles, Material& wall,
+                              const std::string& wall_table) {
+  model = r.choice("model", to_string(model), {"hertz", "luding"}) == "hertz" ? ContactModelKind::hertz
+                                                                             : ContactModelKind::luding;
+  particles.density = r.number("particles.density", particles.density);
+  require_positive(particles.density, r.context("particles"), "density");
+  read_material_tables(r, model, particles, "");
+  wall = particles; // a wall has the particles' material unless its own table says otherwise
+  read_material_tables(r, model, wall, wall_table + ".");
+}
+
+BedConfig load_bed_config(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  ConfigReader r(file, overrides);
+  BedConfig c;
+  c.source = file.string();
+  c.toml_text = configuration_text(file, overrides);
+  read_model_and_materials(r, c.model, c.material, c.floor_material, "floor");
+  c.box_x = r.number("box.size_x", c.box_x);
+  c.box_y = r.number("box.size_y", c.box_y);
+  require_positive(c.box_x, r.context("box"), "size_x");
+  require_positive(c.box_y, r.context("box"), "size_y");
+  c.size_distribution.diameters =
+      r.number_array("particles.diameters", c.size_distribution.diameters);
+  c.size_distribution.number_fractions =
+      r.number_array("particles.number_fractions", c.size_distribution.number_fractions);
+  {
+    const auto& d = c.size_distribution.diameters;
+    const auto& f = c.size_distribution.number_fractions;
+    if (d.empty() || d.size() != f.size())
+      r.fail("particles.number_fractions", "must have one entry per diameter in particles.diameters");
+    double sum = 0;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+      require_positive(d[k], r.context("particles"), "diameters[" + std::to_string(k) + "]");
+      require_non_negative(f[k], r.context("particles"), "number_fractions[" + std::to_string(k) + "]");
+      sum += f[k];
+    }
+    if (!(sum > 0)) r.fail("particles.number_fractions", "must not all be zero");
+  }
+  c.height = r.number("bed.height", c.height);
+  require_positive(c.height, r.context("bed"), "height");
+  c.count = r.integer("bed.count", c.count);
+  if (c.count < 0) r.fail("bed.count", "must be >= 0 (0 = estimate from bed.height)");
+  c.fill_factor = r.number("bed.fill_factor", c.fill_factor);
+  require_range(c.fill_factor, 1.0, true, 10.0, true, r.context("bed"), "fill_factor");
+  c.insertion_solid_fraction = r.number("bed.insertion_solid_fraction", c.insertion_solid_fraction);
+  require_range(c.insertion_solid_fraction, 0.0, false, 0.36, true, r.context("bed"), "insertion_solid_fraction");
+  c.settling_velocity = r.number("bed.settling_velocity", c.settling_velocity);
+  require_positive(c.settling_velocity, r.context("bed"), "settling_velocity");
+  c.settle_rms_speed = r.number("bed.settle_rms_speed", c.settle_rms_speed);
+  require_positive(c.settle_rms_speed, r.context("bed"), "settle_rms_speed");
+  c.max_settle_time = r.number("bed.max_settle_time", c.max_settle_time);
+  require_positive(c.max_settle_time, r.context("bed"), "max_settle_time");
+  c.check_every = r.integer("bed.check_every", c.check_every);
+  if (c.check_every < 1) r.fail("bed.check_every", "must be >= 1");
+  c.dt = r.number("dt", c.dt);
+  require_positive(c.dt, r.source(), "dt");
+  const long seed = r.integer("seed", static_cast<long>(c.seed));
+  if (seed < 0) r.fail("seed", "must be >= 0");
+  c.seed = static_cast<std::uint64_t>(seed);
+  c.threads = static_cast<int>(r.integer("threads", c.threads));
+  if (c.threads < 0) r.fail("threads", "must be >= 0 (0 = all cores)");
+  r.finish();
+  return c;
+}
+
+double sphere_volume_below(double zc, double r, double z) {
+  if (z <= zc - r) return 0.0;
+  if (z >= zc + r) return (4.0 / 3.0) * std::numbers::pi * r * r * r;
+  const double h = z - (zc - r); // cap height
+  return std::numbers::pi * h * h * (3.0 * r - h) / 3.0;
+}
+
+std::vector<SlabDensity> solid_fraction_profile(const Particles& p, double area, double height, double slab) {
+  std::vector<SlabDensity> out;
+  const int n = std::max(1, static_cast<int>(std::ceil(height / slab - 1e-9)));
+  for (int k = 0; k < n; ++k) {
+    const double lo = k * slab, hi = std::min(height, (k + 1) * slab);
+    double v = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      v += sphere_volume_below(p.position[i].z, p.radius[i], hi) - sphere_volume_below(p.position[i].z, p.radius[i], lo);
+    out.push_back({lo, hi, v / (area * (hi - lo))});
+  }
+  return out;
+}
+
+Simulation make_bed_simulation(ContactModelKind model, const Material& particles, const Material& floor,
+                               double box_x, double box_y, const SimulationSettings& settings) {
+  Box box;
+  box.lo = {0, 0, 0};
+  box.hi = {box_x, box_y, 0};
+  box.periodic = {true, true, false};
+  SimulationSettings s = settings;
+  s.model = model;
+  Simulation sim(box, s, {particles, floor});
+  auto w = std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1});
+  w->material = 1;
+  w->name = "floor";
+  sim.add_wall(std::move(w));
+  return sim;
+}
+
+std::string BedReport::describe() const {
+  std::ostringstream s;
+  s.precision(5);
+  s << "bed: " << kept << " particles kept of " << inserted << " inserted; settled after " << settle_time * 1e3
+    << " ms (" << steps << " steps, " << wall_seconds << " s wall)\n";
+  s << "bed: bulk density " << bulk_density << " kg/m^3, solid fraction " << solid_fraction << "\n";
+  s << "bed: solid fraction by height slab:";
+  for (const SlabDensity& d : slabs) s << "\n  z = " << d.z_lo * 1e3 << " .. " << d.z_hi * 1e3 << " mm: " << d.solid_fraction;
+  return s.str();
+}
+
+Simulation create_bed(const BedConfig& c, BedReport& report, const BedProgress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const SizeDistribution& psd = c.size_distribution;
+  double d_min = psd.diameters[0], d_max = psd.diameters[0], mean_volume = 0, fsum = 0;
+  for (std::size_t k = 0; k < psd.diameters.size(); ++k) {
+    d_min = std::min(d_min, psd.diameters[k]);
+    d_max = std::max(d_max, psd.diameters[k]);
+    const double r = 0.5 * psd.diameters[k];
+    mean_volume += psd.number_fractions[k] * (4.0 / 3.0) * std::numbers::pi * r * r * r;
+    fsum += psd.number_fractions[k];
+  }
+  mean_volume /= fsum;
+  const double area = c.box_x * c.box_y;
+  // Expected settled solid fraction ~0.55 (NOTES "Scale of the real runs").
+  const long count = c.count > 0 ? c.count
+                                 : static_cast<long>(std::ceil(c.fill_factor * 0.55 * area * c.height / mean_volume));
+
+  SimulationSettings settings;
+  settings.dt = c.dt;
+  settings.gravity = {0, 0, -9.81};
+  settings.drag_rate = 9.81 / c.settling_velocity; // terminal velocity v_set under gravity
+  settings.threads = c.threads;
+  const TimeStepReport ts = time_step_report(c.model, c.material.hertz, c.material.luding, 0.5 * d_min,
+                                             c.material.density, c.settling_velocity, c.dt);
+  check_time_step(ts, c.force_dt, c.source);
+  Simulation sim = make_bed_simulation(c.model, c.material, c.floor_material, c.box_x, c.box_y, settings);
+
+  const double r_max = 0.5 * d_max;
+  // Random sequential insertion in [0, Lx) x [0, Ly) x [r_max, r_max + H], H from the insertion solid
+  // fraction. When a particle finds no free place in 2000 tries the region grows by 5 % upwards (random
+  // sequential addition jams near 0.38, earlier for the last, large particles). Overlap checks use a hash
+  // grid of cell size d_max, periodic in x and y.
+  double insert_height = static_cast<double>(count) * mean_volume / (area * c.insertion_solid_fraction);
+  const int gx = std::max(1, static_cast<int>(c.box_x / d_max)), gy = std::max(1, static_cast<int>(c.box_y / d_max));
+  const double cx = c.box_x / gx, cy = c.box_y / gy, cz = d_max;
+  const int gz = static_cast<int>(std::ceil(4.0 * insert_height / d_max)) + 1; // room to grow 4x
+  std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(gx) * gy * gz);
+  std::vector<Vec3> centres;
+  std::vector<double> radii;
+  Random rng(c.seed);
+  auto cell_index = [&](int ix, int iy, int iz) {
+    return (static_cast<std::size_t>((ix % gx + gx) % gx) * gy + static_cast<std::size_t>((iy % gy + gy) % gy)) * gz +
+           static_cast<std::size_t>(iz);
+  };
+  for (long k = 0; k < count; ++k) {
+    const double r = 0.5 * sample_diameter(psd, rng);
+    bool placed = false;
+    for (int attempt = 0; !placed; ++attempt) {
+      if (attempt > 0 && attempt % 2000 == 0) {
+        insert_height *= 1.05;
+        if (insert_height > (gz - 1) * cz)
+          throw InputError(c.source + ": random insertion found no free place for particle " + std::to_string(k) +
+                           " even in a 4 times taller region; lower bed.insertion_solid_fraction");
+      }
+      const Vec3 x{rng.uniform() * c.box_x, rng.uniform() * c.box_y, r_max + rng.uniform() * insert_height};
+      const int ix = std::min(gx - 1, static_cast<int>(x.x / cx)), iy = std::min(gy - 1, static_cast<int>(x.y / cy));
+      const int iz = std::min(gz - 1, static_cast<int>((x.z - r_max) / cz));
+      bool free = true;
+      for (int dx = -1; dx <= 1 && free; ++dx)
+        for (int dy = -1; dy <= 1 && free; ++dy)
+          for (int dz = -1; dz <= 1 && free; ++dz) {
+            const int z = iz + dz;
+            if (z < 0 || z >= gz) continue;
+            for (std::uint32_t j : grid[cell_index(ix + dx, iy + dy, z)]) {
+              Vec3 d = x - centres[j];
+              d.x -= c.box_x * std::round(d.x / c.box_x);
+              d.y -= c.box_y * std::round(d.y / c.box_y);
+              const double reach = r + radii[j];
+              if (dot(d, d) < reach * reach) {
+                free = false;
+                break;
+              }
+            }
+          }
+      if (!free) continue;
+      grid[cell_index(ix, iy, iz)].push_back(static_cast<std::uint32_t>(centres.size()));
+      centres.push_back(x);
+      radii.push_back(r);
+      placed = true;
+    }
+  }
+  for (std::size_t k = 0; k < centres.size(); ++k)
+    sim.particles().add(centres[k], radii[k], c.material.density, 0, {0, 0, -c.settling_velocity});
+  report.inserted = centres.size();
+  sim.prepare();
+
+  // Settle until the rms speed falls below the threshold.
+  const Particles& p = sim.particles();
+  double total_mass = 0;
+  for (double m : p.mass) total_mass += m;
+  auto last = std::chrono::steady_clock::now();
+  long last_steps = 0;
+  while (true) {
+    sim.run(c.check_every);
+    double ke = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) ke += p.mass[i] * dot(p.velocity[i], p.velocity[i]);
+    const double rms = std::sqrt(ke / total_mass);
+    const auto now = std::chrono::steady_clock::now();
+    const double secs = std::chrono::duration<double>(now - last).count();
+    const double rate = secs > 0 ? static_cast<double>(p.size()) * static_cast<double>(sim.step_count() - last_steps) / secs : 0.0;
+    last = now;
+    last_steps = sim.step_count();
+    if (progress) progress(sim.time(), rms, rate);
+    if (rms < c.settle_rms_speed) break;
+    if (sim.time() > c.max_settle_time) {
+      std::ostringstream msg;
+      msg << c.source << ": bed.max_settle_time = " << c.max_settle_time << " s reached with rms speed " << rms
+          << " m/s above bed.settle_rms_speed = " << c.settle_rms_speed << " m/s";
+      throw InputError(msg.str());
+    }
+  }
+  report.settle_time = sim.time();
+  report.steps = sim.step_count();
+  sim.remove_particles_if_not([&](std::size_t i) { return p.position[i].z <= c.height; });
+  report.kept = p.size();
+  double mass = 0;
+  for (double m : p.mass) mass += m;
+  report.bulk_density = mass / (area * c.height);
+  report.slabs = solid_fraction_profile(p, area, c.height, 0.5e-3);
+  double v = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) v += sphere_volume_below(p.position[i].z, p.radius[i], c.height);
+  report.solid_fraction = v / (area * c.height);
+  report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return sim;
+}
+
+} // namespace dosator

@@ -1,0 +1,288 @@
+#include "dosator/process/packing.hpp"
+
+#include "dosator/error.hpp"
+#include "dosator/core/neighbour_list.hpp"
+#include "dosator/contact/parameters.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <numbers>
+
+namespace dosator {
+
+SizeDistribution thesis_size_distribution() {
+  return {{100e-6, 130e-6, 160e-6, 190e-6, 220e-6}, {0.1, 0.2, 0.4, 0.2, 0.1}};
+}
+
+Random::Random(std::uint64_t seed) : state_(seed) {}
+
+std::uint64_t Random::next() { // splitmix64 (Steele, Lea & Flood 2014): fixed output on every platform
+  std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+double Random::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+
+namespace {
+
+void check_psd(const SizeDistribution& psd) {
+  if (psd.diameters.empty() || psd.diameters.size() != psd.number_fractions.size())
+    throw InputError("size distribution: needs as many number fractions as diameters (and at least one)");
+  double sum = 0.0;
+  for (std::size_t k = 0; k < psd.diameters.size(); ++k) {
+    require_positive(psd.diameters[k], "size distribution", "diameter");
+    if (!(psd.number_fractions[k] >= 0.0) || !std::isfinite(psd.number_fractions[k]))
+      throw InputError("size distribution: number fractions must be finite and >= 0");
+    sum += psd.number_fractions[k];
+  }
+  if (!(sum > 0.0)) throw InputError("size distribution: number fractions sum to zero");
+}
+
+double sample_checked(const SizeDistribution& psd, double total, Random& rng) {
+  const double u = rng.uniform() * total;
+  double cumulative = 0.0;
+  for (std::size_t k = 0; k < psd.diameters.size(); ++k) {
+    cumulative += psd.number_fractions[k];
+    if (u < cumulative) return psd.diameters[k];
+  }
+  // u within rounding of the total: the last class with a non-zero fraction.
+  for (std::size_t k = psd.diameters.size(); k-- > 0;)
+    if (psd.number_fractions[k] > 0.0) return psd.diameters[k];
+  return psd.diameters.back();
+}
+
+double fraction_sum(const SizeDistribution& psd) {
+  double s = 0.0;
+  for (double f : psd.number_fractions) s += f;
+  return s;
+}
+
+// Candidate pairs of the relaxation: a Verlet list from a cell list with the 13-cell half stencil
+// (periodic cubic box, >= 3 cells per axis, so no cell is visited twice). Particles are permuted into
+// cell order at each build (locality); the pair order is a pure function of the state.
+struct PairList {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  std::vector<Vec3> position_at_build;
+};
+
+void build_pairs(Particles& p, const Box& box, double skin, PairList& out) {
+  const std::size_t n = p.size();
+  const double length = box.length(0);
+  double r_max = 0.0;
+  for (double r : p.radius) r_max = std::max(r_max, r);
+  const int nc = static_cast<int>(std::floor(length / (2.0 * r_max + skin)));
+  if (nc < 3)
+    throw InputError("packing: the periodic box (" + std::to_string(length) +
+                     " m) is shorter than 3 cutoffs; use more particles");
+  const double cell = length / nc;
+  auto coord = [&](double x) {
+    int c = static_cast<int>(std::floor(x / cell));
+    c %= nc;
+    return c < 0 ? c + nc : c;
+  };
+  // Wrap into the box, then counting sort by cell.
+  for (Vec3& x : p.position)
+    for (int a = 0; a < 3; ++a)
+      if (x[a] < 0.0 || x[a] >= length) {
+        x[a] -= length * std::floor(x[a] / length);
+        if (x[a] >= length) x[a] = 0.0;
+      }
+  const std::size_t ncell = static_cast<std::size_t>(nc) * nc * nc;
+  std::vector<std::uint32_t> cell_of(n), start(ncell + 1, 0);
+  auto cell_index = [&](int x, int y, int z) { return (static_cast<std::size_t>(x) * nc + y) * nc + z; };
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& x = p.position[i];
+    cell_of[i] = static_cast<std::uint32_t>(cell_index(coord(x.x), coord(x.y), coord(x.z)));
+    ++start[cell_of[i] + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
+  std::vector<std::uint32_t> new_to_old(n);
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) new_to_old[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  p.permute(new_to_old);
+
+  const Vec3 half = box.half_length(), full = box.full_length();
+  out.pairs.clear();
+  auto test = [&](std::uint32_t i, std::uint32_t j) {
+    const Vec3 d = minimum_image(p.position[i] - p.position[j], half, full);
+    const double reach = p.radius[i] + p.radius[j] + skin;
+    if (dot(d, d) < reach * reach) out.pairs.emplace_back(i, j);
+  };
+  static constexpr int forward[13][3] = {{0, 0, 1},  {0, 1, -1}, {0, 1, 0},  {0, 1, 1},  {1, -1, -1},
+                                         {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0},  {1, 0, 1},
+                                         {1, 1, -1}, {1, 1, 0},  {1, 1, 1}};
+  for (int cx = 0; cx < nc; ++cx)
+    for (int cy = 0; cy < nc; ++cy)
+      for (int cz = 0; cz < nc; ++cz) {
+        const std::size_t c = cell_index(cx, cy, cz);
+        for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
+          for (std::uint32_t j = i + 1; j < start[c + 1]; ++j) test(i, j);
+          for (const auto& o : forward) {
+            const std::size_t c2 =
+                cell_index((cx + o[0] + nc) % nc, (cy + o[1] + nc) % nc, (cz + o[2] + nc) % nc);
+            for (std::uint32_t j = start[c2]; j < start[c2 + 1]; ++j) test(i, j);
+          }
+        }
+      }
+  out.position_at_build = p.position;
+}
+
+struct OverlapStats {
+  std::size_t contacts = 0;
+  double sum = 0.0, max = 0.0;
+};
+
+// Overlap statistics over the listed pairs at radii `shrink` R; with a displacement array also the
+// push that separates each overlapping pair by `relax` of its overlap (shared by inverse mass).
+OverlapStats sweep(const Particles& p, const PairList& list, const Box& box, double shrink, double relax,
+                   std::vector<Vec3>* displacement) {
+  const Vec3 half = box.half_length(), full = box.full_length();
+  OverlapStats s;
+  if (displacement) displacement->assign(p.size(), Vec3{});
+  for (const auto& [i, j] : list.pairs) {
+    const Vec3 d = minimum_image(p.position[i] - p.position[j], half, full);
+    const double sum_r = shrink * (p.radius[i] + p.radius[j]);
+    const double dist2 = dot(d, d);
+    if (dist2 >= sum_r * sum_r) continue;
+    const double dist = std::sqrt(dist2);
+    const double overlap = sum_r - dist;
+    ++s.contacts;
+    s.sum += overlap;
+    s.max = std::max(s.max, overlap);
+    if (!displacement) continue;
+    // Coincident centres (possible in the random start): a fixed direction derived from the indices.
+    const std::uint32_t axis = (i + j) % 3;
+    const Vec3 normal = dist > 1e-12 * sum_r
+                            ? (1.0 / dist) * d
+                            : Vec3{axis == 0 ? 1.0 : 0.0, axis == 1 ? 1.0 : 0.0, axis == 2 ? 1.0 : 0.0};
+    const double mi = p.mass[i], mj = p.mass[j];
+    const double push = relax * overlap;
+    (*displacement)[i] += (push * mj / (mi + mj)) * normal;
+    (*displacement)[j] -= (push * mi / (mi + mj)) * normal;
+  }
+  return s;
+}
+
+} // namespace
+
+double sample_diameter(const SizeDistribution& psd, Random& rng) {
+  check_psd(psd);
+  return sample_checked(psd, fraction_sum(psd), rng);
+}
+
+Particles dense_random_packing(std::size_t n, const SizeDistribution& psd, double solid_fraction,
+                               std::uint64_t seed, Box& box_out, double density, PackingReport* report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  check_psd(psd);
+  require_range(solid_fraction, 0.0, false, 0.64, false, "packing", "solid_fraction");
+  require_positive(density, "packing", "density");
+  if (n == 0) throw InputError("packing: needs at least one particle");
+  constexpr double shrink = 1.0 - 5e-4;    // radii during the relaxation (see packing.hpp)
+  constexpr double relax = 0.5;            // fraction of each overlap removed per sweep
+  constexpr double tolerance = 1e-4;       // stop: mean overlap (shrunk radii) < tolerance * mean radius
+  constexpr int max_sweeps = 2000;
+  constexpr double momentum = 0.7;         // heavy-ball factor on the previous move (see below)
+
+  Random rng(seed);
+  const double total = fraction_sum(psd);
+  std::vector<double> radius(n);
+  double volume = 0.0, r_sum = 0.0, r_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    radius[i] = 0.5 * sample_checked(psd, total, rng);
+    volume += (4.0 / 3.0) * std::numbers::pi * radius[i] * radius[i] * radius[i];
+    r_sum += radius[i];
+    r_min = std::min(r_min, radius[i]);
+  }
+  const double r_mean = r_sum / static_cast<double>(n);
+  const double length = std::cbrt(volume / solid_fraction);
+  Box box;
+  box.lo = {0, 0, 0};
+  box.hi = {length, length, length};
+  box.periodic = {true, true, true};
+
+  Particles p;
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 x;
+    for (int a = 0; a < 3; ++a) x[a] = length * rng.uniform();
+    p.add(x, radius[i], density);
+  }
+
+  // Skin of one minimum radius: the relaxation moves spheres by up to ~R per sweep at the start.
+  const double skin = r_min;
+  PairList list;
+  std::vector<Vec3> displacement;
+  int sweeps = 0, builds = 0;
+  for (; sweeps < max_sweeps; ++sweeps) {
+    bool rebuild = list.position_at_build.size() != n;
+    for (std::size_t i = 0; i < n && !rebuild; ++i) {
+      const Vec3 d = p.position[i] - list.position_at_build[i];
+      rebuild = dot(d, d) > 0.25 * skin * skin;
+    }
+    if (rebuild) {
+      build_pairs(p, box, skin, list); // permutes p, the momentum in p.velocity included
+      ++builds;
+    }
+    const OverlapStats s = sweep(p, list, box, shrink, relax, &displacement);
+    if (s.contacts == 0 || s.sum / static_cast<double>(s.contacts) < tolerance * r_mean) break;
+    // Heavy-ball step: the particle "velocity" holds the previous move (momentum). At N = 10^4,
+    // momentum 0 / 0.5 / 0.7 / 0.8 / 0.9 take 1069 / 525 / 260 / 123 / 232 sweeps to coordination
+    // 4.6 / 4.5 / 4.3 / 3.3 / 0.7: larger factors overshoot and open the contacts. 0.7 keeps Z ~ 4.3.
+    for (std::size_t i = 0; i < n; ++i) {
+      p.velocity[i] = momentum * p.velocity[i] + displacement[i];
+      p.position[i] += p.velocity[i];
+    }
+  }
+  for (Vec3& v : p.velocity) v = {};
+  // Final order: spatially sorted, positions wrapped into the box.
+  {
+    NeighbourList fresh;
+    std::vector<std::uint32_t> new_to_old;
+    rebuild_neighbour_list(p, box, 0.0, fresh, new_to_old);
+  }
+  box_out = box;
+  if (report) {
+    *report = measure_packing(p, box);
+    report->iterations = sweeps;
+    report->list_builds = builds;
+    report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return p;
+}
+
+PackingReport measure_packing(Particles p, const Box& box) {
+  PackingReport r;
+  r.particles = p.size();
+  if (p.size() == 0) return r;
+  NeighbourList list;
+  std::vector<std::uint32_t> new_to_old;
+  rebuild_neighbour_list(p, box, 0.0, list, new_to_old);
+  PairList pairs;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e)
+      pairs.pairs.emplace_back(i, list.partner[e]);
+  const OverlapStats s = sweep(p, pairs, box, 1.0, 0.0, nullptr);
+  double volume = 0.0, r_sum = 0.0;
+  for (double rad : p.radius) {
+    volume += (4.0 / 3.0) * std::numbers::pi * rad * rad * rad;
+    r_sum += rad;
+  }
+  double box_volume = 1.0;
+  for (int a = 0; a < 3; ++a) box_volume *= box.length(a);
+  r.box_length = box.length(0);
+  r.solid_fraction = volume / box_volume;
+  r.mean_radius = r_sum / static_cast<double>(p.size());
+  r.contacts = s.contacts;
+  r.coordination = 2.0 * static_cast<double>(s.contacts) / static_cast<double>(p.size());
+  r.mean_overlap = s.contacts ? s.sum / static_cast<double>(s.contacts) : 0.0;
+  r.max_overlap = s.max;
+  return r;
+}
+
+} // namespace dosator

@@ -1,0 +1,88 @@
+#include "dosator/process/bed.hpp"
+#include "dosator/process/step.hpp"
+#include "dosator/error.hpp"
+#include "dosator/io/hdf5_io.hpp"
+
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+
+namespace fs = std::filesystem;
+using namespace dosator;
+
+namespace {
+
+class BedStep : public test::ScratchDirTest {};
+
+using test::small_bed;
+using test::thrown;
+
+} // namespace
+
+TEST_F(BedStep, StepConfigTakesOnlyTheModelsTables) {
+  const StepConfig c =
+      load_step_config(ContactModelKind::luding, {"luding.mu_d=0.24", "floor.luding.mu_s=0.5"});
+  EXPECT_EQ(c.material.luding.mu_d, 0.24);
+  EXPECT_EQ(c.floor_material.luding.mu_d, 0.24);
+  EXPECT_EQ(c.floor_material.luding.mu_s, 0.5);
+  EXPECT_EQ(c.material.luding.k1, 100.0); // Table 3
+  const StepConfig h = load_step_config(ContactModelKind::hertz, {});
+  EXPECT_EQ(h.material.hertz.youngs_modulus, 25e6); // Table 2
+  EXPECT_EQ(h.material.hertz.bond_number, 400.0);
+  EXPECT_NE(
+      thrown([] { (void)load_step_config(ContactModelKind::hertz, {"luding.k1=1"}); }).find("'luding.k1'"),
+      std::string::npos);
+  EXPECT_NE(thrown([] { (void)load_step_config(ContactModelKind::luding, {"luding.mu_d=2"}); }).find("mu_d"),
+            std::string::npos);
+  EXPECT_NE(thrown([] { (void)load_step_config(ContactModelKind::luding, {"nonsense"}); }).find("key=value"),
+            std::string::npos);
+}
+
+TEST_F(BedStep, StepCountsContactsLikeABruteForceSearch) {
+  const Simulation sim = small_bed();
+  const fs::path bed = dir / "bed.h5", out = dir / "bed2.h5";
+  write_state(bed, sim.state(), {{"kind", "bed"}, {"model", "luding"}},
+              {{"box_x", 1.5e-3}, {"box_y", 1.5e-3}, {"density", 1539.0}, {"bed_height", 1e-3}});
+  auto brute = [](const Particles& p) {
+    ContactCounts c;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.position[i].z < p.radius[i]) ++c.particle_wall;
+      for (std::size_t j = i + 1; j < p.size(); ++j) {
+        Vec3 d = p.position[i] - p.position[j];
+        d.x -= 1.5e-3 * std::round(d.x / 1.5e-3);
+        d.y -= 1.5e-3 * std::round(d.y / 1.5e-3);
+        const double s = p.radius[i] + p.radius[j];
+        if (dot(d, d) < s * s) ++c.particle_particle;
+      }
+    }
+    return c;
+  };
+  const ContactCounts expected = brute(sim.particles());
+  ASSERT_GT(expected.particle_particle, 0U);
+  ASSERT_GT(expected.particle_wall, 0U);
+  StepConfig c = load_step_config(ContactModelKind::hertz, {});
+  c.steps = 20;
+  c.threads = 1;
+  const StepResult r = step_bed(c, bed, out);
+  EXPECT_EQ(r.particles, sim.particles().size());
+  EXPECT_EQ(r.before.particle_particle, expected.particle_particle);
+  EXPECT_EQ(r.before.particle_wall, expected.particle_wall);
+  EXPECT_EQ(r.bed_model, "luding");
+  std::map<std::string, std::string> text;
+  const Simulation::State after = read_state(out, &text, nullptr);
+  EXPECT_EQ(after.steps, sim.step_count() + 20);
+  EXPECT_EQ(text.at("model"), "hertz");
+  const ContactCounts moved = brute(after.particles);
+  EXPECT_EQ(r.after.particle_particle, moved.particle_particle);
+  EXPECT_EQ(r.after.particle_wall, moved.particle_wall);
+  // Not a bed.
+  write_state(dir / "nobed.h5", sim.state());
+  EXPECT_NE(thrown([&] { (void)step_bed(c, dir / "nobed.h5", {}); }).find("not a dosator bed"),
+            std::string::npos);
+}
