@@ -8,35 +8,36 @@ execute_process(COMMAND ${DOSATOR_VERSION_COMMAND}) # so that the file exists be
 add_custom_target(dosator_git_version COMMAND ${DOSATOR_VERSION_COMMAND} BYPRODUCTS ${DOSATOR_VERSION_SOURCE}
                   COMMENT "git revision for program_version")
 
-add_library(dosator_engine STATIC
-  src/contact/parameters.cpp
-  src/contact/mixing.cpp
-  src/core/particles.cpp
-  src/core/neighbour_list.cpp
-  src/core/simulation.cpp
-  src/core/timestep.cpp
-  src/core/walls.cpp
-  src/process/packing.cpp
-  src/process/bed.cpp
-  src/process/dose.cpp
-  src/process/contact_case.cpp
-  src/process/contact_runner.cpp
-  src/process/motion.cpp
-  src/process/tube.cpp
-  src/process/step.cpp
-  src/io/config.cpp
-  src/io/hdf5_io.cpp
-  src/io/vtk_output.cpp
-  src/io/liggghts_io.cpp
-  ${DOSATOR_VERSION_SOURCE}
-)
-target_include_directories(dosator_engine PUBLIC include)
-add_dependencies(dosator_engine dosator_git_version)
-target_include_directories(dosator_engine SYSTEM PUBLIC ${CLI11_INCLUDE_DIR})
-target_link_libraries(dosator_engine PUBLIC OpenMP::OpenMP_CXX PkgConfig::TOMLPP dosator_fp
-                      PRIVATE dosator_warnings HDF5::HDF5)
+# Three libraries, one per concern; the direction is core <- io <- process (docs: ARCHITECTURE.md).
+# core (engine/src/{core,contact}): particles, box, cell grid, neighbour list, walls, simulation, time step and
+#   the contact laws. Links neither toml++ nor HDF5.
+# io (engine/src/io): configuration (toml++), atomic files, HDF5 (private), VTK, LIGGGHTS data files.
+# process (engine/src/process): bed, dose, tube, motion, packing, step, contact runner.
+file(GLOB DOSATOR_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/contact/*.cpp)
+file(GLOB DOSATOR_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/io/*.cpp)
+file(GLOB DOSATOR_PROCESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/process/*.cpp)
 
-add_executable(dosator app/main.cpp)
+add_library(dosator_core STATIC ${DOSATOR_CORE_SOURCES} ${DOSATOR_VERSION_SOURCE})
+add_dependencies(dosator_core dosator_git_version)
+target_include_directories(dosator_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:include>)
+target_compile_features(dosator_core PUBLIC cxx_std_20)
+target_link_libraries(dosator_core PUBLIC OpenMP::OpenMP_CXX dosator_fp PRIVATE dosator_warnings)
+
+add_library(dosator_io STATIC ${DOSATOR_IO_SOURCES})
+target_link_libraries(dosator_io PUBLIC dosator_core PkgConfig::TOMLPP PRIVATE dosator_warnings HDF5::HDF5)
+
+add_library(dosator_process STATIC ${DOSATOR_PROCESS_SOURCES})
+target_link_libraries(dosator_process PUBLIC dosator_core dosator_io PRIVATE dosator_warnings)
+
+# The whole engine, for programs, tests and outside projects (dosator::engine).
+add_library(dosator_engine INTERFACE)
+target_link_libraries(dosator_engine INTERFACE dosator_core dosator_io dosator_process)
+
+file(GLOB DOSATOR_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
+add_executable(dosator ${DOSATOR_APP_SOURCES})
+target_include_directories(dosator SYSTEM PRIVATE ${CLI11_INCLUDE_DIR}) # CLI11 is the program's alone
 target_link_libraries(dosator PRIVATE dosator_engine dosator_warnings)
 target_compile_definitions(dosator PRIVATE DOSATOR_SCRIPT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
 

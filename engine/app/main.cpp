@@ -7,6 +7,7 @@
 #include "dosator/error.hpp"
 #include "dosator/io/hdf5_io.hpp"
 #include "dosator/io/liggghts_io.hpp"
+#include "dosator/process/liggghts_bed.hpp"
 #include "dosator/validation/validation.hpp"
 #include "dosator/version.hpp"
 #ifdef DOSATOR_HAVE_VERIFY

@@ -2,6 +2,7 @@
 #include "dosator/error.hpp"
 #include "dosator/io/hdf5_io.hpp"
 #include "dosator/io/liggghts_io.hpp"
+#include "dosator/process/liggghts_bed.hpp"
 
 #include "test_support.hpp"
 

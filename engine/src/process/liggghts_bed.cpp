@@ -1,0 +1,164 @@
+// A powder bed <-> a LIGGGHTS data file (atom_style granular): the conversion on top of the data-file
+// reader and writer of io/liggghts_io.hpp, for running the same bed side by side in LIGGGHTS
+// (bench/compare_liggghts.sh) and for importing beds made there. Layout: docs/file-formats.md.
+#include "dosator/process/liggghts_bed.hpp"
+
+#include "dosator/error.hpp"
+#include "dosator/process/bed.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <unordered_map>
+
+namespace dosator {
+
+namespace {
+
+// x wrapped into [0, length); values already inside are returned unchanged (bit for bit).
+double wrap(double x, double length) {
+  if (x >= 0.0 && x < length) return x;
+  double w = x - length * std::floor(x / length);
+  if (!(w < length) || w < 0.0) w = 0.0; // rounding at the upper end
+  return w;
+}
+
+} // namespace
+
+LiggghtsData bed_to_liggghts(const Simulation::State& bed, double box_x, double box_y, double density,
+                             const std::string& title) {
+  const Particles& p = bed.particles;
+  if (p.size() == 0) throw InputError("bed: no particles");
+  if (!(box_x > 0) || !(box_y > 0) || !(density > 0))
+    throw InputError("bed: box sides and density must be positive");
+  LiggghtsData d;
+  d.title = title;
+  d.atom_types = 1;
+  d.has_velocities = true;
+  double top = 0, d_max = 0;
+  d.atoms.reserve(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.inverse_mass[i] == 0.0)
+      throw InputError("bed: particle " + std::to_string(p.id[i]) +
+                       " is fixed in space; a LIGGGHTS data file cannot say so");
+    if (p.material[i] != 0)
+      throw InputError("bed: particle " + std::to_string(p.id[i]) + " has material " +
+                       std::to_string(p.material[i]) + "; a bed has one particle material (0)");
+    LiggghtsAtom a;
+    a.id = static_cast<std::int64_t>(p.id[i]) + 1;
+    a.type = 1;
+    a.diameter = 2.0 * p.radius[i];
+    a.density = density;
+    a.position = {wrap(p.position[i].x, box_x), wrap(p.position[i].y, box_y), p.position[i].z};
+    a.velocity = p.velocity[i];
+    a.angular_velocity = p.angular_velocity[i];
+    top = std::max(top, p.position[i].z + p.radius[i]);
+    d_max = std::max(d_max, a.diameter);
+    d.atoms.push_back(a);
+  }
+  std::sort(d.atoms.begin(), d.atoms.end(),
+            [](const LiggghtsAtom& a, const LiggghtsAtom& b) { return a.id < b.id; });
+  d.lo = {0, 0, 0};
+  d.hi = {box_x, box_y, top + 4.0 * d_max};
+  return d;
+}
+
+ImportedBed liggghts_to_bed(const LiggghtsData& d, const ImportOptions& o) {
+  const std::string& src = o.source;
+  if (d.atoms.empty()) throw InputError(src + ": no atoms");
+  // One density: the bed format (and the Hertz cohesion, Eq. 15) has one particle density.
+  double density = 0;
+  if (o.density) {
+    density = *o.density;
+    if (!(density > 0) || !std::isfinite(density))
+      throw InputError(src + ": --density " + std::to_string(density) + " must be positive");
+  } else {
+    const LiggghtsAtom& first = d.atoms.front();
+    density = first.density;
+    for (const LiggghtsAtom& a : d.atoms)
+      if (a.density != density) {
+        char b[512];
+        std::snprintf(
+            b, sizeof b,
+            "%s:%d: atom %lld has density %.17g, atom %lld (line %d) has %.17g: a dosator bed holds one "
+            "particle density; give --density RHO to use one for every atom",
+            src.c_str(), a.line, static_cast<long long>(a.id), a.density, static_cast<long long>(first.id),
+            first.line, density);
+        throw InputError(b);
+      }
+  }
+  const double lx = d.hi.x - d.lo.x, ly = d.hi.y - d.lo.y;
+  Material m;
+  m.density = density;
+  SimulationSettings settings;
+  Simulation sim = make_bed_simulation(ContactModelKind::luding, m, m, lx, ly, settings);
+  Particles& p = sim.particles();
+  std::uint64_t next_id = 0;
+  std::vector<int> types_used;
+  double z_max = 0;
+  for (const LiggghtsAtom& a : d.atoms) {
+    const Vec3 x{wrap(a.position.x - d.lo.x, lx), wrap(a.position.y - d.lo.y, ly), a.position.z};
+    if (!(x.z > 0.0)) {
+      char b[256];
+      std::snprintf(b, sizeof b, "%s:%d: atom %lld has its centre at z = %.17g, at or below the floor z = 0",
+                    src.c_str(), a.line, static_cast<long long>(a.id), x.z);
+      throw InputError(b);
+    }
+    try {
+      p.add(x, 0.5 * a.diameter, density, 0, a.velocity, a.angular_velocity);
+    } catch (const InputError& e) {
+      throw InputError(src + ":" + std::to_string(a.line) + ": atom " + std::to_string(a.id) + ": " +
+                       e.what());
+    }
+    p.id.back() = static_cast<std::uint64_t>(a.id - 1);
+    next_id = std::max(next_id, static_cast<std::uint64_t>(a.id));
+    if (std::find(types_used.begin(), types_used.end(), a.type) == types_used.end())
+      types_used.push_back(a.type);
+    z_max = std::max(z_max, x.z);
+  }
+  p.next_id = next_id;
+  try {
+    sim.prepare();
+  } catch (const InputError& e) {
+    throw InputError(src + ": " + e.what());
+  }
+
+  ImportedBed out;
+  out.state = sim.state();
+  out.state.time = 0;
+  out.state.steps = 0;
+  const double h = o.bed_height ? *o.bed_height : z_max;
+  if (!(h > 0) || !std::isfinite(h)) throw InputError(src + ": --bed-height must be positive");
+  double mass = 0, volume = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    mass += p.mass[i];
+    volume += sphere_volume_below(p.position[i].z, p.radius[i], h);
+  }
+  const double area = lx * ly;
+  out.number_attributes = {{"box_x", lx},
+                           {"box_y", ly},
+                           {"density", density},
+                           {"bed_height", h},
+                           {"bulk_density", mass / (area * h)},
+                           {"solid_fraction", volume / (area * h)}};
+  const std::string abs = std::filesystem::absolute(src).string();
+  out.text_attributes = {
+      {"kind", "bed"},
+      {"source", abs},
+      {"config", "# imported from the LIGGGHTS data file " + abs + " by dosator import-liggghts\n"}};
+  if (types_used.size() > 1)
+    out.notes.push_back(
+        std::to_string(types_used.size()) +
+        " atom types are used; a bed has one particle material, so every particle gets the run's "
+        "[luding] / [hertz] table");
+  if (!d.has_velocities) out.notes.push_back("no Velocities section: every particle starts at rest");
+  if (d.lo.z != 0.0) {
+    char b[128];
+    std::snprintf(b, sizeof b, "the data file's zlo is %g m; the floor of the bed is at z = 0", d.lo.z);
+    out.notes.emplace_back(b);
+  }
+  return out;
+}
+
+} // namespace dosator
