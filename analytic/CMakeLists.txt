@@ -23,7 +23,8 @@ endif()
 add_library(dosator_analytic STATIC
   src/closed_form.cpp
   src/solve_contact.cpp)
-target_include_directories(dosator_analytic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(dosator_analytic PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:include>)
 target_compile_features(dosator_analytic PUBLIC cxx_std_20)
 target_link_libraries(dosator_analytic
   PUBLIC dosator_engine

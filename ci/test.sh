@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The test command (README.md): installs what is missing, builds, runs the CI test labels
-# (unit, verification, validation), then the unit tests again under AddressSanitizer and
-# UndefinedBehaviorSanitizer, then the static checks on the engine.
+# (unit, verification, validation), builds and runs an outside project against an install (ci/consumer),
+# then the unit tests again under AddressSanitizer and UndefinedBehaviorSanitizer, then the static checks.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -17,10 +17,20 @@ echo "== Release build"
 echo "== Tests: unit, verification, validation"
 ctest --test-dir "$root/build" -L 'unit|verification|validation' --output-on-failure -j"$(nproc)"
 
+echo "== Installed package: an outside project (ci/consumer) builds and runs against cmake --install"
+rm -rf "$root/build/install-test" "$root/build/consumer"
+cmake --install "$root/build" --prefix "$root/build/install-test" >"$root/build/install-test.log"
+cmake -S "$root/ci/consumer" -B "$root/build/consumer" -DCMAKE_PREFIX_PATH="$root/build/install-test" \
+  >"$root/build/consumer-configure.log" 2>&1 || { cat "$root/build/consumer-configure.log"; exit 1; }
+cmake --build "$root/build/consumer" -j"$(nproc)" >/dev/null
+"$root/build/consumer/dosator_consumer"
+"$root/build/install-test/bin/dosator" --version
+
 echo "== Unit tests under ASan + UBSan"
 # Only the executables that carry the unit label are built here.
+mkdir -p "$root/build-sanitize"
 cmake -S "$root" -B "$root/build-sanitize" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDOSATOR_SANITIZE=ON \
-  -DDOSATOR_BUILD_BENCH=OFF >"$root/build-sanitize.configure.log" 2>&1 || { cat "$root/build-sanitize.configure.log"; exit 1; }
+  -DDOSATOR_BUILD_BENCH=OFF >"$root/build-sanitize/configure.log" 2>&1 || { cat "$root/build-sanitize/configure.log"; exit 1; }
 cmake --build "$root/build-sanitize" -j"$(nproc)" --target engine_tests analytic_tests validation_unit_tests
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir "$root/build-sanitize" -L unit --output-on-failure -j"$(nproc)"

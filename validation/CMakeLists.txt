@@ -1,6 +1,7 @@
 # Validation (issue 5, validation/README.md): the runs of the thesis' Table 4 as a regression gate.
 add_library(dosator_validation STATIC src/validation.cpp)
-target_include_directories(dosator_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(dosator_validation PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:include>)
 target_link_libraries(dosator_validation PUBLIC dosator_engine PRIVATE dosator_warnings)
 target_link_libraries(dosator PRIVATE dosator_validation)
 # `dosator validate` finds the manifests under this folder (validation/runs/<suite>/suite.toml).

@@ -3,7 +3,8 @@ add_library(dosator_verification STATIC
   src/cases.cpp
   src/run.cpp
   src/report.cpp)
-target_include_directories(dosator_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(dosator_verification PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:include>)
 target_link_libraries(dosator_verification PUBLIC dosator_engine dosator_analytic PRIVATE dosator_warnings)
 target_compile_definitions(dosator_verification PRIVATE
   DOSATOR_VERIFICATION_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_verification.py")
