@@ -1,6 +1,7 @@
 // Walls: anything a sphere can touch that is not a particle. A wall reports up to max_contacts() contact
 // points for a sphere, each in a fixed slot so that contact history stays attached to the same surface
-// feature (the dosator tube will have an inner face, an outer face, a rim and two edges).
+// feature (a plane has one slot; the dosator tube of process/tube.hpp has six: inner and outer face, rim,
+// piston face and the two rim edges).
 #pragma once
 #include "dosator/core/vec3.hpp"
 
@@ -19,7 +20,7 @@ struct WallContact {
 class Wall {
 public:
   virtual ~Wall() = default;
-  virtual int max_contacts() const = 0; // at most 8
+  virtual int max_contacts() const = 0; // at most 8: Simulation keeps one bit per slot in a byte
   // Cheap bounding test: false guarantees that no slot touches the sphere (skips the per-slot tests).
   virtual bool may_touch(const Vec3& /*centre*/, double /*radius*/) const { return true; }
   // Writes the contact of slot `slot` for a sphere (centre, radius); returns false when not touching.

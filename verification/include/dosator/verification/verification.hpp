@@ -3,9 +3,9 @@
 //
 // Tolerances come from the method. Every case runs the engine at dt0/2^k, k = 0..levels-1 (the same output
 // times). For each quantity q with error E_k = |q_k - q_ref| / scale:
-//   * observed order p (least-squares slope of -log2 E_k over k) must lie in the band expected (smooth undamped:
-//     [1.7, 2.3]; damping terms with the half-step velocity: [0.8, 1.3]; contact start/end inside a step,
-//     Luding branch switches, stick/slip events: >= 0.8);
+//   * observed order p (least-squares slope of -log2 E_k over k) must lie in the band expected (the OrderBand
+//     constants below: smooth undamped [1.7, 2.3]; damping terms with the half-step velocity [0.8, 2.3];
+//     Hertz damping >= 0.5; contact start/end inside a step, Luding branch switches, stick/slip events >= 0.8);
 //   * the error at the finest dt must not exceed the envelope max_k E_k 2^(-p_lo (levels-1-k)) that the
 //     lowest acceptable order predicts from the coarser runs, plus the reference floor (CVODE rtol 1e-10:
 //     1e-8 of the scale). A bug that moves the limit (a wrong R_eff, a flipped sign) leaves E_k ~ constant
@@ -34,7 +34,7 @@ inline constexpr OrderBand reversible{1.7, std::numeric_limits<double>::infinity
 // Damping with the half-step velocity: O(dt) lag; contact events on top, so "at least 1".
 inline constexpr OrderBand damped{0.8, 2.3, "damping (1-2)"};
 // Hertz damping gamma_n ~ delta^(1/4): not Lipschitz at delta = 0 (contact start/end), so the O(dt) of
-// the half-step lag is degraded there; measured 0.6-0.8 (see README), asserted >= 0.5.
+// the half-step lag is degraded there (the measured orders: verification/README.md); asserted >= 0.5.
 inline constexpr OrderBand hertz_damped{0.5, 2.3, "Hertz damping (>=0.5)"};
 inline constexpr OrderBand event{0.8, std::numeric_limits<double>::infinity(), "event (>=0.8)"};
 inline constexpr OrderBand exact{0.0, std::numeric_limits<double>::infinity(), "exact (round-off)"};
