@@ -128,22 +128,6 @@ std::vector<SlabDensity> solid_fraction_profile(const Particles& p, double area,
   return out;
 }
 
-Simulation make_bed_simulation(ContactModelKind model, const Material& particles, const Material& floor,
-                               double box_x, double box_y, const SimulationSettings& settings) {
-  Box box;
-  box.lo = {0, 0, 0};
-  box.hi = {box_x, box_y, 0};
-  box.periodic = {true, true, false};
-  SimulationSettings s = settings;
-  s.model = model;
-  Simulation sim(box, s, {particles, floor});
-  auto w = std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1});
-  w->material = 1;
-  w->name = "floor";
-  sim.add_wall(std::move(w));
-  return sim;
-}
-
 std::string BedReport::describe() const {
   std::ostringstream s;
   s.precision(5);

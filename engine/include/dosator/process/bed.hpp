@@ -3,6 +3,7 @@
 // v_set, settled onto the floor until the kinetic energy falls below a threshold, then trimmed to the
 // bed height h by deleting the particles whose centre lies above it.
 #pragma once
+#include "dosator/process/bed_simulation.hpp"
 #include "dosator/process/packing.hpp"
 #include "dosator/core/simulation.hpp"
 
@@ -66,9 +67,5 @@ std::vector<SlabDensity> solid_fraction_profile(const Particles& p, double area,
 
 // Volume of a sphere (centre height zc, radius r) below the plane z [m^3]; exact (spherical cap).
 double sphere_volume_below(double zc, double r, double z);
-
-// Builds the simulation a bed lives in (periodic x, y; floor at z = 0) from its configuration.
-Simulation make_bed_simulation(ContactModelKind model, const Material& particles, const Material& floor,
-                               double box_x, double box_y, const SimulationSettings& settings);
 
 } // namespace dosator
