@@ -1,7 +1,8 @@
-#include "dosator/process/bed.hpp"
 #include "dosator/error.hpp"
 #include "dosator/io/hdf5_io.hpp"
 #include "dosator/io/liggghts_io.hpp"
+#include "dosator/process/bed.hpp"
+#include "dosator/process/bed_file.hpp"
 #include "dosator/process/liggghts_bed.hpp"
 
 #include "test_support.hpp"
@@ -70,13 +71,17 @@ TEST_F(LiggghtsIo, RoundTripIsExact) {
   o.source = data.string();
   const ImportedBed b = liggghts_to_bed(back, o);
   const fs::path h5 = dir / "bed.h5";
-  write_state(h5, b.state, b.text_attributes, b.number_attributes);
-  std::map<std::string, double> numbers;
-  const Simulation::State r = read_state(h5, nullptr, &numbers);
-  EXPECT_EQ(numbers.at("box_x"), 1.5e-3);
-  EXPECT_EQ(numbers.at("box_y"), 1.5e-3);
-  EXPECT_EQ(numbers.at("density"), 1539.0);
-  EXPECT_GT(numbers.at("bed_height"), 0.0);
+  write_bed_file(h5, b.bed);
+  const BedFile read = read_bed_file(h5);
+  const Simulation::State& r = read.state;
+  EXPECT_EQ(read.box_x, 1.5e-3);
+  EXPECT_EQ(read.box_y, 1.5e-3);
+  EXPECT_EQ(read.density, 1539.0);
+  EXPECT_GT(read.bed_height, 0.0);
+  EXPECT_EQ(read.kind, "bed");
+  EXPECT_EQ(read.source, fs::absolute(data).string());
+  ASSERT_TRUE(read.solid_fraction.has_value());
+  EXPECT_GT(*read.solid_fraction, 0.0);
   ASSERT_EQ(r.particles.size(), s.particles.size());
   EXPECT_EQ(r.wall_history.size(), 1U);
   std::map<std::uint64_t, std::size_t> by_id;
@@ -93,7 +98,7 @@ TEST_F(LiggghtsIo, RoundTripIsExact) {
   EXPECT_EQ(r.particles.next_id, s.particles.next_id);
 
   // And back out again: the same data file.
-  const LiggghtsData again = bed_to_liggghts(r, 1.5e-3, 1.5e-3, 1539.0, "round trip");
+  const LiggghtsData again = bed_to_liggghts(read, "round trip");
   const fs::path data2 = dir / "bed2.data";
   write_liggghts_data(data2, again);
   std::ifstream a(data), c(data2);
@@ -131,14 +136,15 @@ TEST_F(LiggghtsIo, ReadsCommentsImageFlagsAndNoVelocities) {
   o.source = p.string();
   o.bed_height = 1.2e-3;
   const ImportedBed b = liggghts_to_bed(d, o);
-  EXPECT_EQ(b.number_attributes.at("box_x"), 1.5e-3);
-  EXPECT_EQ(b.number_attributes.at("bed_height"), 1.2e-3);
+  EXPECT_EQ(b.bed.box_x, 1.5e-3);
+  EXPECT_EQ(b.bed.bed_height, 1.2e-3);
   EXPECT_FALSE(b.notes.empty()); // several types, no velocities
-  for (std::size_t i = 0; i < b.state.particles.size(); ++i) {
-    EXPECT_GE(b.state.particles.position[i].x, 0.0);
-    EXPECT_LT(b.state.particles.position[i].x, 1.5e-3);
-    if (b.state.particles.id[i] == 6) {
-      EXPECT_NEAR(b.state.particles.position[i].x, 0.5e-3, 1e-15);
+  const Particles& imported = b.bed.state.particles;
+  for (std::size_t i = 0; i < imported.size(); ++i) {
+    EXPECT_GE(imported.position[i].x, 0.0);
+    EXPECT_LT(imported.position[i].x, 1.5e-3);
+    if (imported.id[i] == 6) {
+      EXPECT_NEAR(imported.position[i].x, 0.5e-3, 1e-15);
     }
   }
 }
@@ -213,8 +219,8 @@ TEST_F(LiggghtsIo, ImportRefusesWhatABedCannotHold) {
   ImportOptions with_density = o;
   with_density.density = 1500.0;
   const ImportedBed b = liggghts_to_bed(mixed, with_density);
-  EXPECT_EQ(b.number_attributes.at("density"), 1500.0);
-  EXPECT_DOUBLE_EQ(b.state.particles.mass[0], 1500.0 * 4.0 / 3.0 * std::numbers::pi * 1e-12);
+  EXPECT_EQ(b.bed.density, 1500.0);
+  EXPECT_DOUBLE_EQ(b.bed.state.particles.mass[0], 1500.0 * 4.0 / 3.0 * std::numbers::pi * 1e-12);
   with_density.density = -1.0;
   EXPECT_NE(thrown([&] { (void)liggghts_to_bed(mixed, with_density); }).find("--density"), std::string::npos);
   // A centre at or below the floor.

@@ -1,7 +1,8 @@
-#include "dosator/process/bed.hpp"
-#include "dosator/process/step.hpp"
 #include "dosator/error.hpp"
 #include "dosator/io/hdf5_io.hpp"
+#include "dosator/process/bed.hpp"
+#include "dosator/process/bed_file.hpp"
+#include "dosator/process/step.hpp"
 
 #include "test_support.hpp"
 
@@ -78,6 +79,13 @@ TEST_F(BedStep, StepCountsContactsLikeABruteForceSearch) {
   const Simulation::State after = read_state(out, &text, nullptr);
   EXPECT_EQ(after.steps, sim.step_count() + 20);
   EXPECT_EQ(text.at("model"), "hertz");
+  const BedFile stepped = read_bed_file(out); // the input's attributes kept, the step's added
+  EXPECT_EQ(stepped.kind, "bed");
+  EXPECT_EQ(stepped.box_x, 1.5e-3);
+  EXPECT_EQ(stepped.bed_height, 1e-3);
+  EXPECT_EQ(stepped.stepped_from, fs::absolute(bed).string());
+  EXPECT_EQ(stepped.dt, c.dt);
+  EXPECT_FALSE(stepped.step_overrides.has_value()); // no --set lines
   const ContactCounts moved = brute(after.particles);
   EXPECT_EQ(r.after.particle_particle, moved.particle_particle);
   EXPECT_EQ(r.after.particle_wall, moved.particle_wall);

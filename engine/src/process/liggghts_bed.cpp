@@ -64,6 +64,10 @@ LiggghtsData bed_to_liggghts(const Simulation::State& bed, double box_x, double 
   return d;
 }
 
+LiggghtsData bed_to_liggghts(const BedFile& bed, const std::string& title) {
+  return bed_to_liggghts(bed.state, bed.box_x, bed.box_y, bed.density, title);
+}
+
 ImportedBed liggghts_to_bed(const LiggghtsData& d, const ImportOptions& o) {
   const std::string& src = o.source;
   if (d.atoms.empty()) throw InputError(src + ": no atoms");
@@ -125,9 +129,10 @@ ImportedBed liggghts_to_bed(const LiggghtsData& d, const ImportOptions& o) {
   }
 
   ImportedBed out;
-  out.state = sim.state();
-  out.state.time = 0;
-  out.state.steps = 0;
+  BedFile& bed = out.bed;
+  bed.state = sim.state();
+  bed.state.time = 0;
+  bed.state.steps = 0;
   const double h = o.bed_height ? *o.bed_height : z_max;
   if (!(h > 0) || !std::isfinite(h)) throw InputError(src + ": --bed-height must be positive");
   double mass = 0, volume = 0;
@@ -136,17 +141,16 @@ ImportedBed liggghts_to_bed(const LiggghtsData& d, const ImportOptions& o) {
     volume += sphere_volume_below(p.position[i].z, p.radius[i], h);
   }
   const double area = lx * ly;
-  out.number_attributes = {{"box_x", lx},
-                           {"box_y", ly},
-                           {"density", density},
-                           {"bed_height", h},
-                           {"bulk_density", mass / (area * h)},
-                           {"solid_fraction", volume / (area * h)}};
+  bed.box_x = lx;
+  bed.box_y = ly;
+  bed.density = density;
+  bed.bed_height = h;
+  bed.bulk_density = mass / (area * h);
+  bed.solid_fraction = volume / (area * h);
   const std::string abs = std::filesystem::absolute(src).string();
-  out.text_attributes = {
-      {"kind", "bed"},
-      {"source", abs},
-      {"config", "# imported from the LIGGGHTS data file " + abs + " by dosator import-liggghts\n"}};
+  bed.kind = "bed";
+  bed.source = abs;
+  bed.config = "# imported from the LIGGGHTS data file " + abs + " by dosator import-liggghts\n";
   if (types_used.size() > 1)
     out.notes.push_back(
         std::to_string(types_used.size()) +

@@ -1,16 +1,18 @@
 #include "dosator/process/step.hpp"
 
-#include "dosator/process/bed.hpp"
-#include "dosator/io/config.hpp"
-#include "dosator/process/dose.hpp"
-#include "dosator/error.hpp"
-#include "dosator/io/hdf5_io.hpp"
 #include "dosator/core/timestep.hpp"
+#include "dosator/error.hpp"
+#include "dosator/io/config.hpp"
+#include "dosator/io/hdf5_io.hpp"
+#include "dosator/process/bed.hpp"
+#include "dosator/process/bed_file.hpp"
+#include "dosator/process/dose.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <omp.h>
+#include <utility>
 
 namespace dosator {
 
@@ -29,16 +31,39 @@ StepConfig load_step_config(ContactModelKind model, const std::vector<std::strin
 
 namespace {
 
-double bed_attribute(const std::map<std::string, double>& a, const std::string& name,
-                     const std::filesystem::path& bed) {
-  auto it = a.find(name);
-  if (it == a.end())
-    throw InputError(bed.string() + ": not a dosator bed (attribute '" + name + "' is missing)");
-  return it->second;
-}
-
 ContactCounts counts(const Simulation& sim) {
   return {sim.pair_contact_count(), sim.contact_count() - sim.pair_contact_count()};
+}
+
+// A resting bed: settling-scale motion (0.5 m/s, as the dosing run assumes) unless something moves faster.
+void check_step_time_step(const StepConfig& c, const Material& particles, const Particles& p) {
+  double r_min = p.radius[0], v_max = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    r_min = std::min(r_min, p.radius[i]);
+    v_max = std::max(v_max, std::sqrt(dot(p.velocity[i], p.velocity[i])));
+  }
+  const TimeStepReport ts = time_step_report(c.model, particles.hertz, particles.luding, r_min,
+                                             particles.density, std::max(0.5, v_max), c.dt);
+  check_time_step(ts, c.force_dt, "step");
+}
+
+// The bed's box and floor with this run's materials (the bed's density) and no drag.
+Simulation step_simulation(const StepConfig& c, BedFile& bed) {
+  Material particles = c.material;
+  particles.density = bed.density;
+  Material floor = c.floor_material;
+  floor.density = bed.density;
+  check_step_time_step(c, particles, bed.state.particles);
+  SimulationSettings settings;
+  settings.dt = c.dt;
+  settings.gravity = {0, 0, -9.81};
+  settings.drag_rate = 0.0; // the settling drag belongs to bed creation only
+  settings.skin = bed.state.list.skin;
+  settings.threads = c.threads;
+  Simulation sim = make_bed_simulation(c.model, particles, floor, bed.box_x, bed.box_y, settings);
+  sim.restore(std::move(bed.state));
+  sim.reevaluate_forces(); // this model, no drag; the springs do not advance
+  return sim;
 }
 
 } // namespace
@@ -47,42 +72,12 @@ StepResult step_bed(const StepConfig& c, const std::filesystem::path& bed_path,
                     const std::filesystem::path& out) {
   if (c.steps < 0) throw InputError("step: --steps must be >= 0");
   require_positive(c.dt, "step", "dt");
-  std::map<std::string, std::string> text;
-  std::map<std::string, double> numbers;
-  Simulation::State bed = read_state(bed_path, &text, &numbers);
-  const double box_x = bed_attribute(numbers, "box_x", bed_path),
-               box_y = bed_attribute(numbers, "box_y", bed_path);
-  const double density = bed_attribute(numbers, "density", bed_path);
-  if (bed.wall_history.size() != 1)
-    throw InputError(bed_path.string() + ": a bed has exactly one wall (the floor); this file has " +
-                     std::to_string(bed.wall_history.size()) + " wall contact slots");
-  if (bed.particles.size() == 0) throw InputError(bed_path.string() + ": the bed has no particles");
+  BedFile bed = read_bed_file(bed_path);
+  if (bed.state.particles.size() == 0) throw InputError(bed_path.string() + ": the bed has no particles");
 
   StepResult r;
-  if (auto it = text.find("model"); it != text.end()) r.bed_model = it->second;
-  double r_min = bed.particles.radius[0], v_max = 0;
-  for (std::size_t i = 0; i < bed.particles.size(); ++i) {
-    r_min = std::min(r_min, bed.particles.radius[i]);
-    v_max = std::max(v_max, std::sqrt(dot(bed.particles.velocity[i], bed.particles.velocity[i])));
-  }
-  Material particles = c.material;
-  particles.density = density;
-  Material floor = c.floor_material;
-  floor.density = density;
-  // A resting bed: settling-scale motion (0.5 m/s, as the dosing run assumes) unless something moves faster.
-  const TimeStepReport ts = time_step_report(c.model, particles.hertz, particles.luding, r_min, density,
-                                             std::max(0.5, v_max), c.dt);
-  check_time_step(ts, c.force_dt, "step");
-
-  SimulationSettings settings;
-  settings.dt = c.dt;
-  settings.gravity = {0, 0, -9.81};
-  settings.drag_rate = 0.0; // the settling drag belongs to bed creation only
-  settings.skin = bed.list.skin;
-  settings.threads = c.threads;
-  Simulation sim = make_bed_simulation(c.model, particles, floor, box_x, box_y, settings);
-  sim.restore(std::move(bed));
-  sim.reevaluate_forces(); // this model, no drag; the springs do not advance
+  r.bed_model = bed.model.value_or("");
+  Simulation sim = step_simulation(c, bed);
   r.particles = sim.particles().size();
   r.threads = omp_get_max_threads();
   r.skin = sim.neighbour_list().skin;
@@ -96,12 +91,12 @@ StepResult step_bed(const StepConfig& c, const std::filesystem::path& bed_path,
       r.seconds > 0 ? static_cast<double>(r.particles) * static_cast<double>(c.steps) / r.seconds : 0.0;
 
   if (!out.empty()) {
-    text["model"] = std::string(to_string(c.model));
-    text["stepped_from"] = std::filesystem::absolute(bed_path).string();
-    if (!c.toml_text.empty()) text["step_overrides"] = c.toml_text;
-    text.erase("program_version"); // this program wrote the new state
-    numbers["dt"] = c.dt;
-    write_state(out, sim.state(), text, numbers);
+    bed.state = sim.state();
+    bed.model = std::string(to_string(c.model));
+    bed.stepped_from = std::filesystem::absolute(bed_path).string();
+    if (!c.toml_text.empty()) bed.step_overrides = c.toml_text;
+    bed.dt = c.dt;
+    write_bed_file(out, bed);
   }
   return r;
 }

@@ -2,8 +2,8 @@
 #pragma once
 #include "dosator/core/simulation.hpp"
 #include "dosator/io/liggghts_io.hpp"
+#include "dosator/process/bed_file.hpp"
 
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +17,8 @@ namespace dosator {
 // angular velocities. InputError for what a data file cannot hold (fixed particles, several materials).
 LiggghtsData bed_to_liggghts(const Simulation::State& bed, double box_x, double box_y, double density,
                              const std::string& title);
+// The same for a bed file (its box and density).
+LiggghtsData bed_to_liggghts(const BedFile& bed, const std::string& title);
 
 struct ImportOptions {
   std::optional<double> density;    // use this density for every atom instead of the file's
@@ -25,10 +27,8 @@ struct ImportOptions {
 };
 
 struct ImportedBed {
-  Simulation::State state;
-  std::map<std::string, std::string> text_attributes;
-  std::map<std::string, double> number_attributes; // box_x, box_y, density, bed_height, bulk_density, ...
-  std::vector<std::string> notes;                  // things the user should know (printed by the program)
+  BedFile bed; // box, density, bed height, bulk density, solid fraction; kind, source, config
+  std::vector<std::string> notes; // things the user should know (printed by the program)
 };
 
 // A bed (the layout `dosator bed` writes) from a data file: periodic in x and y over the box bounds (shifted
