@@ -1,9 +1,10 @@
 // Dosing-process tests (issue 4): mass accounting, the three filling stages, 1 vs 2 threads, checkpoint and
 // resume, bed round trip. They run on a reduced bed (coarse particles, small box) so each takes seconds.
-#include "dosator/process/bed.hpp"
-#include "dosator/process/dose.hpp"
 #include "dosator/error.hpp"
 #include "dosator/io/hdf5_io.hpp"
+#include "dosator/process/bed.hpp"
+#include "dosator/process/bed_file.hpp"
+#include "dosator/process/dose.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,7 +21,8 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("dosator_test_dose_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("dosator_test_dose_" + name + "_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }
@@ -68,9 +70,7 @@ fs::path make_bed(const fs::path& dir, int threads) {
   BedReport report;
   Simulation sim = create_bed(c, report);
   const fs::path bed = dir / "bed.h5";
-  write_state(bed, sim.state(), {{"config", c.toml_text}, {"model", "luding"}},
-              {{"bed_height", c.height}, {"box_x", c.box_x}, {"box_y", c.box_y}, {"density", c.material.density},
-               {"seed", static_cast<double>(c.seed)}});
+  write_bed_file(bed, make_bed_file(c, report, sim.state())); // as `dosator bed` writes it
   return bed;
 }
 
@@ -94,10 +94,13 @@ TEST(Dose, ChamberMassCountsCentresInside) {
   SimulationSettings s;
   s.threads = 1;
   Simulation sim = make_bed_simulation(ContactModelKind::luding, m, m, 3e-3, 3e-3, s);
-  const double h = 2e-3;     // bed height -> z0 = 3 mm, chamber 3 .. 4 mm, radius 0.8 mm around (1.5, 1.5) mm
+  const double h = 2e-3; // bed height -> z0 = 3 mm, chamber 3 .. 4 mm, radius 0.8 mm around (1.5, 1.5) mm
   const double r = 50e-6, rho = 1539.0;
   const double mass = rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  struct P { double x, y, z; bool inside; };
+  struct P {
+    double x, y, z;
+    bool inside;
+  };
   const P points[] = {{1.5e-3, 1.5e-3, 3.5e-3, true},   {2.2e-3, 1.5e-3, 3.2e-3, true},
                       {2.35e-3, 1.5e-3, 3.5e-3, false}, {1.5e-3, 1.5e-3, 2.9e-3, false},
                       {1.5e-3, 1.5e-3, 4.05e-3, false}, {1.5e-3, 0.8e-3, 3.9e-3, true},
@@ -123,7 +126,8 @@ TEST(Dose, ChamberMassCountsCentresInside) {
   EXPECT_EQ(t.column("particles_in_chamber")[0], 3.0);
   EXPECT_NEAR(t.column("mass")[0], expected, 1e-15 * expected);
   // Eq. 25: rho_rel = 4 m / (d^2 pi cl rho_p)
-  EXPECT_NEAR(t.column("rho_rel")[0], 4.0 * expected / (1.6e-3 * 1.6e-3 * std::numbers::pi * 1e-3 * rho), 1e-12);
+  EXPECT_NEAR(t.column("rho_rel")[0], 4.0 * expected / (1.6e-3 * 1.6e-3 * std::numbers::pi * 1e-3 * rho),
+              1e-12);
   fs::remove_all(dir);
 }
 
@@ -225,7 +229,8 @@ TEST(Dose, BedRoundTripAndTrim) {
   BedConfig c = load_bed_config(dir / "bed.toml", {"threads=1"});
   BedReport report;
   Simulation sim = create_bed(c, report);
-  for (const Vec3& x : sim.particles().position) EXPECT_LE(x.z, c.height);
+  for (const Vec3& x : sim.particles().position)
+    EXPECT_LE(x.z, c.height);
   EXPECT_GT(report.solid_fraction, 0.45);
   EXPECT_LT(report.solid_fraction, 0.62);
   EXPECT_GT(report.kept, 300u);

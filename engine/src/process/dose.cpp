@@ -4,11 +4,16 @@
 #include "dosator/error.hpp"
 #include "dosator/core/timestep.hpp"
 #include "dosator/version.hpp"
-#include "dosator/io/vtk_output.hpp"
+#include "dosator/process/bed_file.hpp"
+#include "dosator/process/bed_simulation.hpp"
+#include "dosator/process/dose_checkpoint.hpp"
+#include "dosator/process/dose_snapshots.hpp"
+#include "dosator/process/trace_recorder.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <omp.h>
 #include <sstream>
 #include <thread>
@@ -84,71 +89,54 @@ std::string machine_description() {
   return model + ", " + std::to_string(std::thread::hardware_concurrency()) + " cores (" + host + ")";
 }
 
-double attribute(const std::map<std::string, double>& a, const std::string& name,
-                 const std::filesystem::path& bed) {
-  auto it = a.find(name);
-  if (it == a.end())
-    throw InputError(bed.string() + ": not a dosator bed (attribute '" + name + "' is missing)");
-  return it->second;
+using Clock = std::chrono::steady_clock;
+
+double seconds_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
 }
 
-struct Columns {
-  std::vector<std::string> names, units;
-  std::vector<std::vector<double>> values;
-  void define(const std::string& name, const std::string& unit) {
-    names.push_back(name);
-    units.push_back(unit);
-    values.emplace_back();
-  }
-};
-
-} // namespace
-
-DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed_path,
-                     const std::filesystem::path& out, const DoseOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  double wall_before = 0; // wall time of earlier segments of a resumed run [s]
-  std::map<std::string, std::string> bed_text;
-  std::map<std::string, double> bed_numbers;
-  Simulation::State bed = read_state(bed_path, &bed_text, &bed_numbers);
-  const double bed_height = attribute(bed_numbers, "bed_height", bed_path);
-  const double box_x = attribute(bed_numbers, "box_x", bed_path),
-               box_y = attribute(bed_numbers, "box_y", bed_path);
-  const double density = attribute(bed_numbers, "density", bed_path);
-  if (bed.wall_history.size() != 1)
-    throw InputError(bed_path.string() + ": a bed has exactly one wall (the floor); this file has " +
-                     std::to_string(bed.wall_history.size()) + " wall contact slots");
-  if (bed_text.count("model") && bed_text["model"] != to_string(c.model))
+BedFile read_bed(const std::filesystem::path& path, const DoseConfig& c) {
+  BedFile bed = read_bed_file(path);
+  if (bed.model && *bed.model != to_string(c.model))
     std::fprintf(stderr, "dosator dose: warning: the bed was settled with the %s model, this run uses %s\n",
-                 bed_text["model"].c_str(), std::string(to_string(c.model)).c_str());
+                 bed.model->c_str(), std::string(to_string(c.model)).c_str());
+  return bed;
+}
 
-  // Geometry and motion (Eq. 26-30). z0 = h + 1 mm unless given.
+// The tube's path (Eq. 26-30). z0 = h + 1 mm unless given.
+MotionProfile dose_motion(const DoseConfig& c, double bed_height) {
   const double z0 = c.start_height > 0 ? c.start_height : bed_height + 1e-3;
-  MotionProfile motion = c.profile == MotionKind::sinusoidal
-                             ? sinusoidal_motion(c.machine_speed, z0, c.gap, c.mean_speed)
-                             : constant_speed_motion(c.constant_speed, z0, c.gap);
+  return c.profile == MotionKind::sinusoidal ? sinusoidal_motion(c.machine_speed, z0, c.gap, c.mean_speed)
+                                             : constant_speed_motion(c.constant_speed, z0, c.gap);
+}
+
+// The tube on the vertical axis through the centre of the bed's box, which it must fit.
+TubeGeometry place_tube(const DoseConfig& c, const BedFile& bed) {
   TubeGeometry g = c.tube;
-  g.axis_x = 0.5 * box_x;
-  g.axis_y = 0.5 * box_y;
+  g.axis_x = 0.5 * bed.box_x;
+  g.axis_y = 0.5 * bed.box_y;
   // At the bottom the tube's top must stay above the bed surface (particles must not fall onto its open top).
-  if (g.length == 0) g.length = std::max(g.chamber_length + 1e-3, bed_height - c.gap + 2e-3);
+  if (g.length == 0) g.length = std::max(g.chamber_length + 1e-3, bed.bed_height - c.gap + 2e-3);
   validate(g, c.source + ": [tube]");
   const double outer = 0.5 * g.inner_diameter + g.wall_thickness;
-  if (2.0 * outer >= std::min(box_x, box_y))
+  if (2.0 * outer >= std::min(bed.box_x, bed.box_y))
     throw InputError(c.source + ": [tube] inner_diameter + 2 wall_thickness = " +
                      std::to_string(2e3 * outer) + " mm does not fit the bed's periodic box (" +
-                     std::to_string(box_x * 1e3) + " x " + std::to_string(box_y * 1e3) + " mm)");
+                     std::to_string(bed.box_x * 1e3) + " x " + std::to_string(bed.box_y * 1e3) + " mm)");
+  return g;
+}
 
-  double r_min = 1e300, r_max = 0;
-  for (double r : bed.particles.radius) {
+// The bed's box and floor (materials 0 particles, 1 floor) with the tube (material 2) as wall 1.
+Simulation dose_simulation(const DoseConfig& c, const BedFile& bed, const TubeGeometry& g,
+                           const MotionProfile& motion) {
+  double r_min = 1e300;
+  for (double r : bed.state.particles.radius)
     r_min = std::min(r_min, r);
-    r_max = std::max(r_max, r);
-  }
   Material particles = c.material;
-  particles.density = density;
+  particles.density = bed.density;
   const double speed = std::max(motion.v_hat, motion.speed) + 0.5; // tube speed plus settling-scale motion
   const TimeStepReport ts =
-      time_step_report(c.model, particles.hertz, particles.luding, r_min, density, speed, c.dt);
+      time_step_report(c.model, particles.hertz, particles.luding, r_min, bed.density, speed, c.dt);
   check_time_step(ts, c.force_dt, c.source);
 
   SimulationSettings settings;
@@ -156,224 +144,248 @@ DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed_path,
   settings.dt = c.dt;
   settings.gravity = {0, 0, -9.81};
   settings.drag_rate = 0.0; // the settling drag belongs to bed creation only
-  settings.skin = bed.list.skin;
+  settings.skin = bed.state.list.skin;
   settings.threads = c.threads;
-  Box box;
-  box.lo = {0, 0, 0};
-  box.hi = {box_x, box_y, 0};
-  box.periodic = {true, true, false};
-  Simulation sim(box, settings, {particles, c.floor_material, c.tube_material});
-  auto floor = std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1});
-  floor->material = 1;
-  floor->name = "floor";
-  sim.add_wall(std::move(floor));
-  auto tube_owner = std::make_unique<DosatorTube>(g, motion);
-  tube_owner->material = 2;
-  tube_owner->name = "tube";
-  DosatorTube* tube = tube_owner.get();
-  sim.add_wall(std::move(tube_owner));
+  Simulation sim =
+      make_bed_simulation(bed.box_x, bed.box_y, settings, {particles, c.floor_material, c.tube_material});
+  auto tube = std::make_unique<DosatorTube>(g, motion);
+  tube->material = 2;
+  tube->name = "tube";
+  sim.add_wall(std::move(tube));
   sim.prepare();
+  return sim;
+}
 
-  const std::filesystem::path checkpoint = options.checkpoint.empty()
-                                               ? std::filesystem::path(out.string() + ".checkpoint.h5")
-                                               : options.checkpoint;
-  Columns cols;
-  cols.define("t", "s");
-  cols.define("z", "m");
-  cols.define("z_rel", "1");
-  cols.define("mass", "kg");
-  cols.define("rho_rel", "1");
-  cols.define("pressure", "Pa");
-  cols.define("piston_force", "N");
-  cols.define("inner_wall_force_z", "N");
-  cols.define("outer_wall_force_z", "N");
-  cols.define("rim_force_z", "N");
-  cols.define("edge_force_z", "N");
-  cols.define("tube_force_z", "N");
-  cols.define("tube_force_radial", "N");
-  cols.define("floor_force_z", "N");
-  cols.define("particles_in_chamber", "1");
-  cols.define("contacts", "1");
-  cols.define("kinetic_energy", "J");
+struct ChamberContents {
+  double mass = 0;      // [kg]
+  double particles = 0; // counted as a double: it is a trace column
+};
 
-  if (options.resume) {
-    std::map<std::string, std::string> ck_text;
-    Simulation::State s = read_state(checkpoint, &ck_text, nullptr);
-    if (ck_text["config"] != c.toml_text || ck_text["bed"] != std::filesystem::absolute(bed_path).string())
-      throw InputError(checkpoint.string() +
-                       ": the checkpoint was written by a different configuration or bed; "
-                       "start without --resume");
-    const long saved_steps = s.steps;
-    sim.restore(std::move(s));
-    const Trace partial = read_trace(out);
-    auto it = partial.number_attributes.find("steps");
-    if (it == partial.number_attributes.end() || static_cast<long>(it->second) != saved_steps)
-      throw InputError(out.string() + ": the partial trace does not belong to the checkpoint " +
-                       checkpoint.string() + " (different step count); start without --resume");
-    for (std::size_t k = 0; k < cols.names.size(); ++k)
-      cols.values[k] = partial.column(cols.names[k]);
-    if (auto w = partial.number_attributes.find("wall_seconds"); w != partial.number_attributes.end())
-      wall_before = w->second;
-  } else {
-    Simulation::State s = std::move(bed);
-    s.wall_history.resize(1 + DosatorTube::slot_count, std::vector<ContactHistory>(s.particles.size()));
-    s.time = 0;
-    s.steps = 0;
-    sim.restore(std::move(s));
-    sim.reevaluate_forces(); // no drag now, tube in place
-  }
-
-  const double area = tube->piston_area();
-  const double chamber_volume = tube->chamber_volume();
-  auto record = [&] {
-    const Particles& p = sim.particles();
-    double mass = 0;
-    double in_chamber = 0;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (tube->in_chamber(p.position[i])) {
-        mass += p.mass[i];
-        in_chamber += 1;
-      }
-    const double z = tube->lower_edge();
-    const Vec3 piston = sim.wall_slot_force(1, DosatorTube::piston);
-    const Vec3 total = sim.wall_force(1);
-    const double v[] = {sim.time(),
-                        z,
-                        (z - c.gap) / (bed_height - c.gap), // Eq. 24
-                        mass,
-                        mass / (chamber_volume * density), // Eq. 25
-                        piston.z / area, // axial force of the particles on the piston / area
-                        piston.z,
-                        sim.wall_slot_force(1, DosatorTube::inner_wall).z,
-                        sim.wall_slot_force(1, DosatorTube::outer_wall).z,
-                        sim.wall_slot_force(1, DosatorTube::rim).z,
-                        sim.wall_slot_force(1, DosatorTube::inner_edge).z +
-                            sim.wall_slot_force(1, DosatorTube::outer_edge).z,
-                        total.z,
-                        std::hypot(total.x, total.y),
-                        sim.wall_force(0).z,
-                        in_chamber,
-                        static_cast<double>(sim.contact_count()),
-                        sim.kinetic_energy()};
-    for (std::size_t k = 0; k < cols.names.size(); ++k)
-      cols.values[k].push_back(v[k]);
-  };
-  auto make_trace = [&] {
-    Trace t;
-    for (std::size_t k = 0; k < cols.names.size(); ++k)
-      t.add(cols.names[k], cols.values[k], cols.units[k]);
-    t.text_attributes["config"] = c.toml_text;
-    t.text_attributes["program_version"] = version;
-    t.text_attributes["bed"] = std::filesystem::absolute(bed_path).string();
-    t.text_attributes["model"] = std::string(to_string(c.model));
-    if (bed_text.count("config")) t.text_attributes["bed_config"] = bed_text["config"];
-    t.number_attributes["dt"] = c.dt;
-    if (bed_numbers.count("seed")) t.number_attributes["seed"] = bed_numbers["seed"];
-    t.number_attributes["bed_height"] = bed_height;
-    t.number_attributes["gap"] = c.gap;
-    t.number_attributes["z0"] = z0;
-    t.number_attributes["machine_speed"] = c.machine_speed;
-    t.number_attributes["inner_diameter"] = g.inner_diameter;
-    t.number_attributes["chamber_length"] = g.chamber_length;
-    t.number_attributes["wall_thickness"] = g.wall_thickness;
-    t.number_attributes["theta"] = motion.theta;
-    t.number_attributes["v_hat"] = motion.v_hat;
-    t.number_attributes["omega"] = motion.omega;
-    t.number_attributes["particle_density"] = density;
-    t.number_attributes["particles"] = static_cast<double>(sim.particles().size());
-    t.number_attributes["box_x"] = box_x;
-    t.number_attributes["box_y"] = box_y;
-    t.number_attributes["steps"] = static_cast<double>(sim.step_count());
-    // Cost of the run so far, over all resumed segments (not compared by the regression gate).
-    t.number_attributes["wall_seconds"] =
-        wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    t.number_attributes["threads"] = static_cast<double>(omp_get_max_threads());
-    t.text_attributes["machine"] = machine_description();
-    return t;
-  };
-  auto save_checkpoint = [&] {
-    write_state(checkpoint, sim.state(),
-                {{"config", c.toml_text}, {"bed", std::filesystem::absolute(bed_path).string()}}, {});
-    write_trace(out, make_trace()); // a valid partial trace
-  };
-
-  const std::filesystem::path snapshots = c.snapshot_dir.empty()
-                                              ? std::filesystem::path(out.string() + ".snapshots")
-                                              : std::filesystem::path(c.snapshot_dir);
-  std::unique_ptr<PvdCollection> pvd;
-  auto snapshot = [&] {
-    if (!pvd) {
-      std::filesystem::create_directories(snapshots);
-      pvd = std::make_unique<PvdCollection>(snapshots);
+// The particles whose centre is inside the chamber (thesis: they make the dosed mass).
+ChamberContents chamber_contents(const Particles& p, const DosatorTube& tube) {
+  ChamberContents c;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (tube.in_chamber(p.position[i])) {
+      c.mass += p.mass[i];
+      c.particles += 1;
     }
-    char name[64];
-    std::snprintf(name, sizeof name, "particles_%09ld.vtu", sim.step_count());
-    write_particles_vtu(snapshots / name, sim.particles());
-    pvd->add_particles(sim.time(), snapshots / name);
-    std::vector<Vec3> vertices;
-    std::vector<std::array<int, 3>> triangles;
-    tube->surface_mesh(48, vertices, triangles);
-    std::snprintf(name, sizeof name, "tube_%09ld.vtu", sim.step_count());
-    write_mesh_vtu(snapshots / name, vertices, triangles);
-    pvd->add_tube(sim.time(), snapshots / name);
-  };
+  return c;
+}
 
-  const double end_time = motion.duration() + c.settle_after;
-  const long total_steps = static_cast<long>(std::ceil(end_time / c.dt - 1e-9));
-  if (sim.step_count() == 0) {
+// One dosing run from the bed to the finished (or interrupted) trace.
+class DoseRun {
+public:
+  DoseRun(const DoseConfig& c, const std::filesystem::path& bed_path, const std::filesystem::path& out,
+          const DoseOptions& options);
+  DoseRun(const DoseRun&) = delete; // the trace rows hold `this`
+  DoseRun& operator=(const DoseRun&) = delete;
+  DoseOutcome run();
+
+private:
+  static constexpr std::size_t floor_wall = 0, tube_wall = 1;
+
+  void define_rows();
+  void start();
+  void resume();
+  double slot_z(int slot) const { return sim_.wall_slot_force(tube_wall, slot).z; }
+  void record(); // one trace sample
+  void sample(long k, long total_steps);
+  Trace trace() const;
+  void save_checkpoint() const { write_checkpoint(checkpoint_, sim_.state(), trace()); }
+  void report_progress(long k, long total_steps, double end_time, Clock::time_point now);
+  DoseOutcome finish(DoseOutcome outcome) const;
+
+  const DoseConfig& c_;
+  const DoseOptions& options_;
+  std::filesystem::path out_;
+  Clock::time_point start_ = Clock::now();
+  double wall_before_ = 0; // wall time of earlier segments of a resumed run [s]
+  BedFile bed_;
+  MotionProfile motion_;
+  TubeGeometry geometry_;
+  Simulation sim_;
+  const DosatorTube* tube_;
+  DoseCheckpoint checkpoint_;
+  SnapshotWriter snapshots_;
+  TraceRecorder recorder_;
+  ChamberContents chamber_;
+  Clock::time_point last_progress_ = start_;
+  long progress_steps_ = 0;
+};
+
+DoseRun::DoseRun(const DoseConfig& c, const std::filesystem::path& bed_path, const std::filesystem::path& out,
+                 const DoseOptions& options)
+    : c_(c), options_(options), out_(out), bed_(read_bed(bed_path, c)),
+      motion_(dose_motion(c, bed_.bed_height)), geometry_(place_tube(c, bed_)),
+      sim_(dose_simulation(c, bed_, geometry_, motion_)),
+      tube_(&dynamic_cast<const DosatorTube&>(sim_.wall(tube_wall))),
+      checkpoint_{options.checkpoint.empty() ? std::filesystem::path(out.string() + ".checkpoint.h5")
+                                             : options.checkpoint,
+                  out, c.toml_text, std::filesystem::absolute(bed_path).string()},
+      snapshots_(c.snapshot_dir.empty() ? std::filesystem::path(out.string() + ".snapshots")
+                                        : std::filesystem::path(c.snapshot_dir)) {
+  define_rows();
+  if (options.resume)
+    resume();
+  else
+    start();
+}
+
+// The trace's datasets, in this order (docs/file-formats.md).
+void DoseRun::define_rows() {
+  const double gap = c_.gap, h = bed_.bed_height, density = bed_.density;
+  const double area = tube_->piston_area(), chamber_volume = tube_->chamber_volume();
+  TraceRecorder& r = recorder_;
+  r.add("t", "s", [this] { return sim_.time(); });
+  r.add("z", "m", [this] { return tube_->lower_edge(); });
+  r.add("z_rel", "1", [this, gap, h] { return (tube_->lower_edge() - gap) / (h - gap); }); // Eq. 24
+  r.add("mass", "kg", [this] { return chamber_.mass; });
+  r.add("rho_rel", "1",
+        [this, chamber_volume, density] { return chamber_.mass / (chamber_volume * density); }); // Eq. 25
+  // axial force of the particles on the piston / area
+  r.add("pressure", "Pa", [this, area] { return slot_z(DosatorTube::piston) / area; });
+  r.add("piston_force", "N", [this] { return slot_z(DosatorTube::piston); });
+  r.add("inner_wall_force_z", "N", [this] { return slot_z(DosatorTube::inner_wall); });
+  r.add("outer_wall_force_z", "N", [this] { return slot_z(DosatorTube::outer_wall); });
+  r.add("rim_force_z", "N", [this] { return slot_z(DosatorTube::rim); });
+  r.add("edge_force_z", "N",
+        [this] { return slot_z(DosatorTube::inner_edge) + slot_z(DosatorTube::outer_edge); });
+  r.add("tube_force_z", "N", [this] { return sim_.wall_force(tube_wall).z; });
+  r.add("tube_force_radial", "N", [this] {
+    const Vec3 total = sim_.wall_force(tube_wall);
+    return std::hypot(total.x, total.y);
+  });
+  r.add("floor_force_z", "N", [this] { return sim_.wall_force(floor_wall).z; });
+  r.add("particles_in_chamber", "1", [this] { return chamber_.particles; });
+  r.add("contacts", "1", [this] { return static_cast<double>(sim_.contact_count()); });
+  r.add("kinetic_energy", "J", [this] { return sim_.kinetic_energy(); });
+}
+
+// From the bed: the tube's contact slots added, time and steps at 0, forces of this run's model, no drag.
+void DoseRun::start() {
+  Simulation::State s = std::move(bed_.state);
+  s.wall_history.resize(1 + DosatorTube::slot_count, std::vector<ContactHistory>(s.particles.size()));
+  s.time = 0;
+  s.steps = 0;
+  sim_.restore(std::move(s));
+  sim_.reevaluate_forces(); // no drag now, tube in place
+}
+
+void DoseRun::resume() {
+  ResumePoint p = read_checkpoint(checkpoint_);
+  sim_.restore(std::move(p.state));
+  recorder_.restore(p.partial, out_);
+  if (auto w = p.partial.number_attributes.find("wall_seconds"); w != p.partial.number_attributes.end())
+    wall_before_ = w->second;
+}
+
+void DoseRun::record() {
+  chamber_ = chamber_contents(sim_.particles(), *tube_);
+  recorder_.record();
+}
+
+// After step k: a trace sample every output_every steps, a snapshot every snapshot_every, both at the end.
+void DoseRun::sample(long k, long total_steps) {
+  if (k % c_.output_every == 0 || k == total_steps) record();
+  if (c_.snapshot_every > 0 && (k % c_.snapshot_every == 0 || k == total_steps))
+    snapshots_.write(sim_, *tube_);
+}
+
+Trace DoseRun::trace() const {
+  Trace t = recorder_.trace();
+  t.text_attributes["config"] = c_.toml_text;
+  t.text_attributes["program_version"] = version;
+  t.text_attributes["bed"] = checkpoint_.bed;
+  t.text_attributes["model"] = std::string(to_string(c_.model));
+  if (bed_.config) t.text_attributes["bed_config"] = *bed_.config;
+  t.number_attributes["dt"] = c_.dt;
+  if (bed_.seed) t.number_attributes["seed"] = static_cast<double>(*bed_.seed);
+  t.number_attributes["bed_height"] = bed_.bed_height;
+  t.number_attributes["gap"] = c_.gap;
+  t.number_attributes["z0"] = motion_.z0;
+  t.number_attributes["machine_speed"] = c_.machine_speed;
+  t.number_attributes["inner_diameter"] = geometry_.inner_diameter;
+  t.number_attributes["chamber_length"] = geometry_.chamber_length;
+  t.number_attributes["wall_thickness"] = geometry_.wall_thickness;
+  t.number_attributes["theta"] = motion_.theta;
+  t.number_attributes["v_hat"] = motion_.v_hat;
+  t.number_attributes["omega"] = motion_.omega;
+  t.number_attributes["particle_density"] = bed_.density;
+  t.number_attributes["particles"] = static_cast<double>(sim_.particles().size());
+  t.number_attributes["box_x"] = bed_.box_x;
+  t.number_attributes["box_y"] = bed_.box_y;
+  t.number_attributes["steps"] = static_cast<double>(sim_.step_count());
+  // Cost of the run so far, over all resumed segments (not compared by the regression gate).
+  t.number_attributes["wall_seconds"] = wall_before_ + seconds_between(start_, Clock::now());
+  t.number_attributes["threads"] = static_cast<double>(omp_get_max_threads());
+  t.text_attributes["machine"] = machine_description();
+  return t;
+}
+
+void DoseRun::report_progress(long k, long total_steps, double end_time, Clock::time_point now) {
+  const double since = seconds_between(last_progress_, now);
+  if (!options_.progress || !(since > options_.progress_seconds || k == total_steps)) return;
+  const double n = static_cast<double>(sim_.particles().size());
+  const double rate = n * static_cast<double>(k - progress_steps_) / std::max(since, 1e-9);
+  const double eta = rate > 0 ? static_cast<double>(total_steps - k) * n / rate : 0;
+  options_.progress({sim_.time(), end_time, tube_->lower_edge(), recorder_.column("mass").back(), rate, eta});
+  last_progress_ = now;
+  progress_steps_ = k;
+}
+
+DoseOutcome DoseRun::finish(DoseOutcome outcome) const {
+  outcome.motion = motion_;
+  outcome.trace = trace();
+  outcome.final_mass = recorder_.column("mass").back();
+  outcome.particles = sim_.particles().size();
+  outcome.steps = sim_.step_count();
+  outcome.wall_seconds = seconds_between(start_, Clock::now());
+  if (!outcome.interrupted) {
+    write_trace(out_, outcome.trace);
+    std::error_code ec;
+    std::filesystem::remove(checkpoint_.state, ec);
+  }
+  return outcome;
+}
+
+// Steps to the end of the motion plus settle_after; clocks and the stop flag are read every 64 steps.
+DoseOutcome DoseRun::run() {
+  const double end_time = motion_.duration() + c_.settle_after;
+  const long total_steps = static_cast<long>(std::ceil(end_time / c_.dt - 1e-9));
+  if (sim_.step_count() == 0) {
     record();
-    if (c.snapshot_every > 0) snapshot();
+    if (c_.snapshot_every > 0) snapshots_.write(sim_, *tube_);
   }
   DoseOutcome outcome;
-  outcome.motion = motion;
-  auto last_checkpoint = std::chrono::steady_clock::now();
-  auto last_progress = last_checkpoint;
-  long progress_steps = sim.step_count();
-  double rate = 0;
-  while (sim.step_count() < total_steps) {
-    sim.step();
-    const long k = sim.step_count();
-    if (k % c.output_every == 0 || k == total_steps) record();
-    if (c.snapshot_every > 0 && (k % c.snapshot_every == 0 || k == total_steps)) snapshot();
-    if ((k & 63) != 0 && k != total_steps) continue; // clocks and flags are read every 64 steps
-    const auto now = std::chrono::steady_clock::now();
-    if (options.stop != nullptr && options.stop->load()) {
+  auto last_checkpoint = Clock::now();
+  last_progress_ = last_checkpoint;
+  progress_steps_ = sim_.step_count();
+  while (sim_.step_count() < total_steps) {
+    sim_.step();
+    const long k = sim_.step_count();
+    sample(k, total_steps);
+    if ((k & 63) != 0 && k != total_steps) continue;
+    const auto now = Clock::now();
+    if (options_.stop != nullptr && options_.stop->load()) {
       save_checkpoint();
       outcome.interrupted = true;
       break;
     }
-    if (std::chrono::duration<double>(now - last_checkpoint).count() > 60.0 * c.checkpoint_minutes) {
+    if (seconds_between(last_checkpoint, now) > 60.0 * c_.checkpoint_minutes) {
       save_checkpoint();
       last_checkpoint = now;
     }
-    const double since = std::chrono::duration<double>(now - last_progress).count();
-    if (options.progress && (since > options.progress_seconds || k == total_steps)) {
-      rate = static_cast<double>(sim.particles().size()) * static_cast<double>(k - progress_steps) /
-             std::max(since, 1e-9);
-      DoseProgress pr{sim.time(),
-                      end_time,
-                      tube->lower_edge(),
-                      cols.values[3].back(),
-                      rate,
-                      rate > 0 ? static_cast<double>(total_steps - k) *
-                                     static_cast<double>(sim.particles().size()) / rate
-                               : 0};
-      options.progress(pr);
-      last_progress = now;
-      progress_steps = k;
-    }
+    report_progress(k, total_steps, end_time, now);
   }
-  outcome.trace = make_trace();
-  outcome.final_mass = cols.values[3].back();
-  outcome.particles = sim.particles().size();
-  outcome.steps = sim.step_count();
-  outcome.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!outcome.interrupted) {
-    write_trace(out, outcome.trace);
-    std::error_code ec;
-    std::filesystem::remove(checkpoint, ec);
-  }
-  return outcome;
+  return finish(outcome);
+}
+
+} // namespace
+
+DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed_path,
+                     const std::filesystem::path& out, const DoseOptions& options) {
+  DoseRun run(c, bed_path, out, options);
+  return run.run();
 }
 
 } // namespace dosator
