@@ -1,6 +1,7 @@
 // dosator: command-line front end. Exit codes: 0 success, 2 bad input (message on stderr), 1 other failure,
 // 130 interrupted by SIGINT/SIGTERM (a checkpoint and a valid partial trace were written).
 #include "dosator/process/bed.hpp"
+#include "dosator/process/bed_file.hpp"
 #include "dosator/process/step.hpp"
 #include "dosator/process/contact_runner.hpp"
 #include "dosator/process/dose.hpp"
@@ -73,12 +74,7 @@ int run_bed(const std::string& file, const std::vector<std::string>& sets, const
                    t * 1e3, rms, c.settle_rms_speed, rate / 1e6, progress_end());
   });
   if (!quiet && progress_tty) std::fprintf(stderr, "\n");
-  dosator::write_state(out, sim.state(), {{"config", c.toml_text}, {"model", std::string(dosator::to_string(c.model))},
-                                          {"kind", "bed"}},
-                       {{"bed_height", c.height}, {"box_x", c.box_x}, {"box_y", c.box_y},
-                        {"density", c.material.density}, {"seed", static_cast<double>(c.seed)},
-                        {"settling_velocity", c.settling_velocity}, {"bulk_density", report.bulk_density},
-                        {"solid_fraction", report.solid_fraction}, {"dt", c.dt}});
+  dosator::write_bed_file(out, dosator::make_bed_file(c, report, sim.state()));
   if (!quiet) std::cout << report.describe() << "\nbed: " << out << "\n";
   return 0;
 }
@@ -144,37 +140,27 @@ int run_import_liggghts(const std::string& data_file, const std::string& out,
   o.bed_height = bed_height;
   o.source = data_file;
   const dosator::ImportedBed b = dosator::liggghts_to_bed(d, o);
-  dosator::write_state(out, b.state, b.text_attributes, b.number_attributes);
+  dosator::write_bed_file(out, b.bed);
   if (!quiet) {
     for (const std::string& n : b.notes)
       std::cerr << "dosator import-liggghts: note: " << n << "\n";
     std::printf("import-liggghts: %zu particles, box %.6g x %.6g m, density %.6g kg/m^3, bed height %.6g m\n",
-                b.state.particles.size(), b.number_attributes.at("box_x"), b.number_attributes.at("box_y"),
-                b.number_attributes.at("density"), b.number_attributes.at("bed_height"));
+                b.bed.state.particles.size(), b.bed.box_x, b.bed.box_y, b.bed.density, b.bed.bed_height);
     std::printf("bed: %s\n", out.c_str());
   }
   return 0;
 }
 
 int run_export_liggghts(const std::string& bed, const std::string& out, bool quiet) {
-  std::map<std::string, double> numbers;
-  const dosator::Simulation::State s = dosator::read_state(bed, nullptr, &numbers);
-  auto number = [&](const char* name) {
-    auto it = numbers.find(name);
-    if (it == numbers.end())
-      throw dosator::InputError(bed + ": not a dosator bed (attribute '" + std::string(name) +
-                                "' is missing)");
-    return it->second;
-  };
+  const dosator::BedFile b = dosator::read_bed_file(bed);
   const std::string title = "LIGGGHTS data file (atom_style granular, SI) written by dosator " +
                             std::string(dosator::version) + " from " +
                             std::filesystem::path(bed).filename().string();
-  const dosator::LiggghtsData d =
-      dosator::bed_to_liggghts(s, number("box_x"), number("box_y"), number("density"), title);
+  const dosator::LiggghtsData d = dosator::bed_to_liggghts(b, title);
   dosator::write_liggghts_data(out, d);
   if (!quiet)
     std::printf("export-liggghts: %zu atoms, box %.17g x %.17g x %.17g m, neighbour skin %.17g m\ndata: %s\n",
-                d.atoms.size(), d.hi.x, d.hi.y, d.hi.z, s.list.skin, out.c_str());
+                d.atoms.size(), d.hi.x, d.hi.y, d.hi.z, b.state.list.skin, out.c_str());
   return 0;
 }
 
