@@ -1,10 +1,11 @@
 #include "dosator/core/particles.hpp"
 
-#include "dosator/error.hpp"
 #include "dosator/contact/parameters.hpp"
+#include "dosator/error.hpp"
 
 #include <cmath>
 #include <numbers>
+#include <tuple>
 
 namespace dosator {
 
@@ -17,45 +18,32 @@ std::size_t Particles::add(const Vec3& x, double r, double density, std::uint16_
       throw InputError("particle: position, velocity and angular velocity must be finite");
   const double m = density * (4.0 / 3.0) * std::numbers::pi * r * r * r;
   const double inertia = 0.4 * m * r * r; // solid sphere
-  position.push_back(x);
-  velocity.push_back(fixed ? Vec3{} : v);
-  angular_velocity.push_back(fixed ? Vec3{} : w);
-  force.push_back({});
-  torque.push_back({});
-  radius.push_back(r);
-  mass.push_back(m);
-  inverse_mass.push_back(fixed ? 0.0 : 1.0 / m);
-  inverse_inertia.push_back(fixed ? 0.0 : 1.0 / inertia);
-  material.push_back(mat);
-  id.push_back(next_id++);
-  return position.size() - 1;
+  // Every array grows by one zero entry, so none can be left shorter; force and torque start at zero.
+  for_each_field([](const char*, const char*, auto& values) { values.emplace_back(); });
+  const std::size_t i = position.size() - 1;
+  position[i] = x;
+  velocity[i] = fixed ? Vec3{} : v;
+  angular_velocity[i] = fixed ? Vec3{} : w;
+  radius[i] = r;
+  mass[i] = m;
+  inverse_mass[i] = fixed ? 0.0 : 1.0 / m;
+  inverse_inertia[i] = fixed ? 0.0 : 1.0 / inertia;
+  material[i] = mat;
+  id[i] = next_id++;
+  return i;
 }
-
-namespace {
-template <class T>
-void apply(std::vector<T>& v, const std::vector<std::uint32_t>& new_to_old, std::vector<T>& scratch) {
-  scratch.resize(v.size());
-  for (std::size_t k = 0; k < v.size(); ++k) scratch[k] = v[new_to_old[k]];
-  v.swap(scratch);
-}
-} // namespace
 
 void Particles::permute(const std::vector<std::uint32_t>& new_to_old) {
-  std::vector<Vec3> sv;
-  std::vector<double> sd;
-  apply(position, new_to_old, sv);
-  apply(velocity, new_to_old, sv);
-  apply(angular_velocity, new_to_old, sv);
-  apply(force, new_to_old, sv);
-  apply(torque, new_to_old, sv);
-  apply(radius, new_to_old, sd);
-  apply(mass, new_to_old, sd);
-  apply(inverse_mass, new_to_old, sd);
-  apply(inverse_inertia, new_to_old, sd);
-  std::vector<std::uint16_t> s16;
-  apply(material, new_to_old, s16);
-  std::vector<std::uint64_t> s64;
-  apply(id, new_to_old, s64);
+  // One scratch array per element type, reused: after a swap it holds the previous array's storage.
+  std::tuple<std::vector<Vec3>, std::vector<double>, std::vector<std::uint16_t>, std::vector<std::uint64_t>>
+      scratch;
+  for_each_field([&](const char*, const char*, auto& values) {
+    auto& out = std::get<std::decay_t<decltype(values)>>(scratch);
+    out.resize(new_to_old.size());
+    for (std::size_t k = 0; k < new_to_old.size(); ++k)
+      out[k] = values[new_to_old[k]];
+    values.swap(out);
+  });
 }
 
 } // namespace dosator
