@@ -4,6 +4,7 @@
 #include "dosator/validation/validation.hpp"
 
 #include "dosator/io/config.hpp"
+#include "dosator/io/atomic_file.hpp"
 #include "dosator/error.hpp"
 #include "dosator/version.hpp"
 

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 namespace dosator {
 
@@ -249,28 +248,6 @@ bool same_configuration(std::string_view a, std::string_view b) {
     return same_table(toml::parse(a), toml::parse(b));
   } catch (const toml::parse_error&) {
     return false; // not TOML: only identical text is the same configuration
-  }
-}
-
-void write_file_atomically(const std::filesystem::path& path,
-                           const std::function<void(std::ostream&)>& write) {
-  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  std::error_code ignored;
-  try {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path.string() + ": cannot open " + tmp.string() + " for writing");
-    write(out);
-    out.flush();
-    if (!out) throw std::runtime_error(path.string() + ": write failed");
-  } catch (...) {
-    std::filesystem::remove(tmp, ignored); // never leave a half-written temporary behind
-    throw;
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ignored);
-    throw std::runtime_error(path.string() + ": cannot rename the temporary file: " + ec.message());
   }
 }
 

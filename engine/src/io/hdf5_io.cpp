@@ -1,16 +1,13 @@
 #include "dosator/io/hdf5_io.hpp"
 
-#include "dosator/io/config.hpp"
+#include "dosator/io/atomic_file.hpp"
 #include "dosator/error.hpp"
 #include "dosator/version.hpp"
 
 #include <hdf5.h>
 
-#include <fcntl.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -513,28 +510,11 @@ File File::open(const std::filesystem::path& path) {
 // ---- atomic writing ---------------------------------------------------------------------------------------
 
 void write_hdf5_atomically(const std::filesystem::path& path, const std::function<void(h5::File&)>& write) {
-  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  try {
-    {
-      h5::File f = h5::File::create(tmp, path.string());
-      write(f);
-      f.close();
-    }
-    // Data on disk before the rename makes it visible (a crash leaves the old file or the new one).
-    const int fd = ::open(tmp.c_str(), O_RDONLY);
-    if (fd < 0 || ::fsync(fd) != 0) {
-      if (fd >= 0) ::close(fd);
-      throw std::runtime_error(path.string() + ": cannot flush " + tmp.string() + " to disk: " + std::strerror(errno));
-    }
-    ::close(fd);
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) throw std::runtime_error(path.string() + ": cannot rename the temporary file: " + ec.message());
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw;
-  }
+  replace_file_atomically(path, [&](const std::filesystem::path& tmp) {
+    h5::File f = h5::File::create(tmp, path.string());
+    write(f);
+    f.close();
+  });
 }
 
 // ---- helpers shared by traces and states ------------------------------------------------------------------

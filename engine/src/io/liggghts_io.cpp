@@ -1,6 +1,6 @@
 #include "dosator/io/liggghts_io.hpp"
 
-#include "dosator/io/config.hpp"
+#include "dosator/io/atomic_file.hpp"
 #include "dosator/error.hpp"
 
 #include <algorithm>

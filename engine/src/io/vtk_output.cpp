@@ -1,6 +1,6 @@
 #include "dosator/io/vtk_output.hpp"
 
-#include "dosator/io/config.hpp"
+#include "dosator/io/atomic_file.hpp"
 
 #include <cstdio>
 #include <ostream>

@@ -1,6 +1,6 @@
 #include "dosator/process/contact_runner.hpp"
 
-#include "dosator/io/config.hpp"
+#include "dosator/io/atomic_file.hpp"
 #include "dosator/core/simulation.hpp"
 
 #include <cmath>

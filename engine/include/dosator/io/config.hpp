@@ -2,8 +2,6 @@
 // any key that was not read, by name. Errors name the file, the key and the value.
 #pragma once
 #include <filesystem>
-#include <functional>
-#include <ostream>
 #include <set>
 #include <string>
 #include <string_view>
@@ -56,10 +54,5 @@ std::string configuration_text(const std::filesystem::path& file, const std::vec
 // `6e-3`; comments and layout ignored) and the same "# --set" overrides in the same order. Text that does
 // not parse as TOML is compared verbatim. `dosator validate` reuses a bed or trace only if this holds.
 bool same_configuration(std::string_view a, std::string_view b);
-
-// Writes a file atomically: the content goes to a temporary file in the same folder, then is renamed
-// over `path`, so a reader never sees a half-written file. Throws std::runtime_error on I/O failure.
-void write_file_atomically(const std::filesystem::path& path,
-                           const std::function<void(std::ostream&)>& write);
 
 } // namespace dosator

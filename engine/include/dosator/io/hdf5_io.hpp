@@ -137,9 +137,10 @@ public:
 
 } // namespace h5
 
-// Writes an HDF5 file atomically: `write` fills a new file created at `path.tmp.<pid>`, which is then closed,
-// fsync'ed and renamed over `path`. On any exception the temporary file is removed, `path` is untouched
-// and the exception propagates. All handles opened by `write` must be closed when it returns.
+// Writes an HDF5 file atomically (replace_file_atomically, atomic_file.hpp): `write` fills a new file created
+// at a temporary path, which is then closed, flushed to disk and renamed over `path`. On any exception the
+// temporary file is removed, `path` is untouched and the exception propagates. All handles opened by
+// `write` must be closed when it returns.
 void write_hdf5_atomically(const std::filesystem::path& path, const std::function<void(h5::File&)>& write);
 
 // ---- trace files ------------------------------------------------------------------------------------------
