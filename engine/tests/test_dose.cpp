@@ -3,7 +3,8 @@
 #include "dosator/process/bed.hpp"
 #include "dosator/process/dose.hpp"
 #include "dosator/error.hpp"
-#include "dosator/io/hdf5_io.hpp"
+#include "dosator/io/state_file.hpp"
+#include "dosator/io/trace_file.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,10 @@
-#include "dosator/error.hpp"
-#include "dosator/io/hdf5_io.hpp"
 #include "dosator/core/simulation.hpp"
-#include "dosator/version.hpp"
 #include "dosator/core/walls.hpp"
+#include "dosator/error.hpp"
+#include "dosator/io/hdf5.hpp"
+#include "dosator/io/state_file.hpp"
+#include "dosator/io/trace_file.hpp"
+#include "dosator/version.hpp"
 
 #include "test_support.hpp"
 
@@ -10,6 +12,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -69,20 +72,18 @@ bool same_bits(const std::vector<ContactHistory>& a, const std::vector<ContactHi
   return true;
 }
 
+// Every per-particle array as raw bytes, by its file name (a new array is compared without a change here).
+std::map<std::string, std::string> field_bytes(const Particles& p) {
+  std::map<std::string, std::string> bytes;
+  p.for_each_field([&](const char* name, const char*, const auto& values) {
+    bytes[name].assign(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(values[0]));
+  });
+  return bytes;
+}
+
 void expect_same_state(const Simulation::State& a, const Simulation::State& b) {
-  const Particles &p = a.particles, &q = b.particles;
-  EXPECT_TRUE(same_bits(p.position, q.position));
-  EXPECT_TRUE(same_bits(p.velocity, q.velocity));
-  EXPECT_TRUE(same_bits(p.angular_velocity, q.angular_velocity));
-  EXPECT_TRUE(same_bits(p.force, q.force));
-  EXPECT_TRUE(same_bits(p.torque, q.torque));
-  EXPECT_TRUE(same_bits(p.radius, q.radius));
-  EXPECT_TRUE(same_bits(p.mass, q.mass));
-  EXPECT_TRUE(same_bits(p.inverse_mass, q.inverse_mass));
-  EXPECT_TRUE(same_bits(p.inverse_inertia, q.inverse_inertia));
-  EXPECT_TRUE(same_bits(p.material, q.material));
-  EXPECT_TRUE(same_bits(p.id, q.id));
-  EXPECT_EQ(p.next_id, q.next_id);
+  EXPECT_EQ(field_bytes(a.particles), field_bytes(b.particles));
+  EXPECT_EQ(a.particles.next_id, b.particles.next_id);
   const NeighbourList &l = a.list, &m = b.list;
   EXPECT_TRUE(same_bits(l.row_start, m.row_start));
   EXPECT_TRUE(same_bits(l.partner, m.partner));
@@ -304,6 +305,40 @@ TEST_F(Hdf5Io, StateRoundTripContinuesBitwiseIdentically) {
   b.run(200);
   expect_same_state(a.state(), b.state());
   EXPECT_EQ(b.step_count(), 800);
+}
+
+// Every per-particle array (Particles::for_each_field) is a dataset /particles/<name> with its unit, nothing
+// else is there, and values that decimal or a conversion would change come back bit for bit.
+TEST_F(Hdf5Io, StateStoresEveryParticleFieldUnderItsNameBitwise) {
+  Simulation::State s = make_simulation().state();
+  Particles& p = s.particles;
+  ASSERT_GE(p.size(), 3u);
+  p.velocity[0] = {-0.0, 5e-324, std::numeric_limits<double>::max()}; // negative zero, smallest subnormal
+  p.torque[1].x = std::numeric_limits<double>::quiet_NaN();
+  std::uint64_t nan_bits = 0x7FF8'0000'DEAD'BEEFull; // a NaN with a payload
+  std::memcpy(&p.radius[2], &nan_bits, sizeof nan_bits);
+  p.material[1] = 65535;
+  p.id[2] = std::numeric_limits<std::uint64_t>::max();
+  const fs::path path = dir / "fields.h5";
+  write_state(path, s);
+  EXPECT_EQ(field_bytes(read_state(path).particles), field_bytes(p));
+
+  const h5::File f = h5::File::open(path);
+  const h5::Group g = f.open_group("particles");
+  std::vector<std::string> visited;
+  p.for_each_field([&](const char* name, const char* unit, const auto& values) {
+    visited.emplace_back(name);
+    const h5::Dataset d = g.open_dataset(name);
+    EXPECT_EQ(d.shape().at(0), values.size()) << name;
+    if (*unit != '\0')
+      EXPECT_EQ(d.string_attribute("units"), unit) << name;
+    else
+      EXPECT_FALSE(d.has_attribute("units")) << name;
+  });
+  std::vector<std::string> stored = g.link_names(); // name order
+  std::sort(visited.begin(), visited.end());
+  EXPECT_EQ(stored, visited);
+  EXPECT_EQ(stored.size(), Particles::field_count);
 }
 
 TEST_F(Hdf5Io, StateRejectsForeignTruncatedCorruptAndInconsistentFiles) {

@@ -1,6 +1,6 @@
 #include "dosator/process/bed.hpp"
 #include "dosator/error.hpp"
-#include "dosator/io/hdf5_io.hpp"
+#include "dosator/io/state_file.hpp"
 #include "dosator/io/liggghts_io.hpp"
 #include "dosator/process/liggghts_bed.hpp"
 

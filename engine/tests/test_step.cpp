@@ -1,7 +1,7 @@
 #include "dosator/process/bed.hpp"
 #include "dosator/process/step.hpp"
 #include "dosator/error.hpp"
-#include "dosator/io/hdf5_io.hpp"
+#include "dosator/io/state_file.hpp"
 
 #include "test_support.hpp"
 

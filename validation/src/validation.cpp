@@ -5,6 +5,8 @@
 
 #include "dosator/io/config.hpp"
 #include "dosator/io/atomic_file.hpp"
+#include "dosator/io/hdf5.hpp"
+#include "dosator/io/state_file.hpp"
 #include "dosator/error.hpp"
 #include "dosator/version.hpp"
 

@@ -3,7 +3,7 @@
 // comparison on tiny synthetic traces.
 #include "dosator/io/config.hpp"
 #include "dosator/error.hpp"
-#include "dosator/io/hdf5_io.hpp"
+#include "dosator/io/trace_file.hpp"
 #include "dosator/validation/validation.hpp"
 
 #include <gtest/gtest.h>

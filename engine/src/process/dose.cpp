@@ -1,6 +1,7 @@
 #include "dosator/process/dose.hpp"
 
 #include "dosator/io/config.hpp"
+#include "dosator/io/state_file.hpp"
 #include "dosator/error.hpp"
 #include "dosator/core/timestep.hpp"
 #include "dosator/version.hpp"

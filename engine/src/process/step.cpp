@@ -4,7 +4,7 @@
 #include "dosator/io/config.hpp"
 #include "dosator/process/dose.hpp"
 #include "dosator/error.hpp"
-#include "dosator/io/hdf5_io.hpp"
+#include "dosator/io/state_file.hpp"
 #include "dosator/core/timestep.hpp"
 
 #include <algorithm>

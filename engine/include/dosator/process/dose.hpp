@@ -3,7 +3,7 @@
 // N steps. Long runs checkpoint, resume bitwise identically and stop cleanly on SIGINT/SIGTERM.
 #pragma once
 #include "dosator/process/tube.hpp"
-#include "dosator/io/hdf5_io.hpp"
+#include "dosator/io/trace_file.hpp"
 #include "dosator/process/motion.hpp"
 #include "dosator/core/simulation.hpp"
 

@@ -4,7 +4,7 @@
 // (validation/reference/<suite>/) or rewrites the references, and for the full suite writes a report like
 // Table 4 with plots.
 #pragma once
-#include "dosator/io/hdf5_io.hpp"
+#include "dosator/io/trace_file.hpp"
 
 #include <cstdint>
 #include <filesystem>

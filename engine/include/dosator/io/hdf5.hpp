@@ -1,20 +1,19 @@
-// HDF5 output and input: a small RAII layer over the HDF5 C API, trace files (time series of named
-// quantities) and bed / checkpoint files (the complete Simulation::State). Layouts: docs/file-formats.md.
+// A small RAII layer over the HDF5 C API: files, groups, datasets (chunked, Fletcher-32 checksummed,
+// large ones shuffled and deflated) and scalar attributes. The file layouts built on it are in
+// trace_file.hpp and state_file.hpp (docs/file-formats.md).
 //
-// Every HDF5 failure becomes an exception naming the file and the object (HDF5's own error printing is
-// switched off). Writers are atomic: the file is built as `path.tmp.<pid>`, closed, flushed to disk and
-// renamed over `path`; on failure the temporary file is removed and `path` is left untouched. Readers
-// throw InputError (naming the file) for anything that is not a readable dosator file of the expected kind.
+// Every HDF5 failure becomes an h5::Error naming the file and the object (HDF5's own error printing is
+// switched off). write_hdf5_atomically builds a file through atomic_file.hpp: `path` is replaced only by a
+// complete file.
 //
-// This header does not include <hdf5.h>: identifiers are held as std::int64_t (hid_t in HDF5 >= 1.10).
+// This header does not include <hdf5.h> (HDF5 is a private dependency of dosator_io): identifiers are held
+// as std::int64_t (hid_t in HDF5 >= 1.10).
 #pragma once
-#include "dosator/core/simulation.hpp"
 #include "dosator/core/vec3.hpp"
 
 #include <cstdint>
 #include <filesystem>
 #include <functional>
-#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -97,7 +96,19 @@ public:
   std::vector<std::uint16_t> read_uint16() const;
   std::vector<std::uint8_t> read_uint8() const;
   std::vector<Vec3> read_vec3() const;
+  // The same by element type, for generic code (the counterpart of Group::write): T is one of double,
+  // std::int64_t, std::uint64_t, std::uint32_t, std::uint16_t, std::uint8_t, Vec3.
+  template <class T>
+  std::vector<T> read() const;
 };
+
+extern template std::vector<double> Dataset::read<double>() const;
+extern template std::vector<std::int64_t> Dataset::read<std::int64_t>() const;
+extern template std::vector<std::uint64_t> Dataset::read<std::uint64_t>() const;
+extern template std::vector<std::uint32_t> Dataset::read<std::uint32_t>() const;
+extern template std::vector<std::uint16_t> Dataset::read<std::uint16_t>() const;
+extern template std::vector<std::uint8_t> Dataset::read<std::uint8_t>() const;
+extern template std::vector<Vec3> Dataset::read<Vec3>() const;
 
 class Group : public Object {
 public:
@@ -142,45 +153,5 @@ public:
 // temporary file is removed, `path` is untouched and the exception propagates. All handles opened by
 // `write` must be closed when it returns.
 void write_hdf5_atomically(const std::filesystem::path& path, const std::function<void(h5::File&)>& write);
-
-// ---- trace files ------------------------------------------------------------------------------------------
-
-// A time series: columns[k] holds the values of quantity names[k]; all columns have the same length.
-// Names: printable ASCII without '/', ',', '"' or spaces, not "." or "..", unique.
-struct Trace {
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> columns;
-  std::map<std::string, std::string> units;                 // name -> unit (optional, per column)
-  std::map<std::string, std::string> text_attributes;       // e.g. config (complete TOML), program_version
-  std::map<std::string, double> number_attributes;          // e.g. dt, seed (store seeds > 2^53 as text)
-
-  // Appends a column; returns its index.
-  std::size_t add(const std::string& name, std::vector<double> values, const std::string& unit = {});
-  // The column of `name`; throws std::out_of_range naming it when absent.
-  const std::vector<double>& column(const std::string& name) const;
-};
-
-// /trace/<name> datasets (in column order), `units` attributes on them, the attributes on the root.
-// Root attributes "format" and "format_version" are reserved; "program_version" defaults to dosator's
-// version. Throws std::invalid_argument for an inconsistent Trace, h5::Error / std::runtime_error on I/O.
-void write_trace(const std::filesystem::path& path, const Trace& trace);
-// Throws InputError naming the file if it is missing, not HDF5, or not a dosator trace.
-Trace read_trace(const std::filesystem::path& path);
-// CSV: header line = names, then one row per sample, %.17g (exact round trip), atomic.
-void write_trace_csv(const std::filesystem::path& path, const Trace& trace);
-
-// ---- bed / checkpoint files -------------------------------------------------------------------------------
-
-// Stores every member of the state exactly: restore(read_state(path)) continues bitwise identically to
-// the simulation that wrote it. Root attributes "format", "format_version", "time", "steps" are reserved
-// (std::invalid_argument); "program_version" defaults to dosator's version.
-void write_state(const std::filesystem::path& path, const Simulation::State& s,
-                 const std::map<std::string, std::string>& text_attributes = {},
-                 const std::map<std::string, double>& number_attributes = {});
-// Throws InputError naming the file if it is missing, not HDF5, not a dosator state file, or inconsistent
-// (array lengths, CSR indices). The attributes other than the reserved ones go to *_out when given.
-Simulation::State read_state(const std::filesystem::path& path,
-                             std::map<std::string, std::string>* text_out = nullptr,
-                             std::map<std::string, double>* numbers_out = nullptr);
 
 } // namespace dosator

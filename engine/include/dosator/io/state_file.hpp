@@ -1,0 +1,27 @@
+// State files: a bed or a checkpoint, the complete Simulation::State in HDF5 (/particles/<field> in the
+// order of Particles::for_each_field, /neighbour_list, /wall_history). Layout: docs/file-formats.md.
+//
+// Writers are atomic (atomic_file.hpp). Readers throw InputError (naming the file) for anything that is not
+// a readable, consistent dosator state file.
+#pragma once
+#include "dosator/core/simulation.hpp"
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+namespace dosator {
+
+// Stores every member of the state exactly: restore(read_state(path)) continues bitwise identically to
+// the simulation that wrote it. Root attributes "format", "format_version", "time", "steps" are reserved
+// (std::invalid_argument); "program_version" defaults to dosator's version.
+void write_state(const std::filesystem::path& path, const Simulation::State& s,
+                 const std::map<std::string, std::string>& text_attributes = {},
+                 const std::map<std::string, double>& number_attributes = {});
+// Throws InputError naming the file if it is missing, not HDF5, not a dosator state file, or inconsistent
+// (array lengths, CSR indices). The attributes other than the reserved ones go to *_out when given.
+Simulation::State read_state(const std::filesystem::path& path,
+                             std::map<std::string, std::string>* text_out = nullptr,
+                             std::map<std::string, double>* numbers_out = nullptr);
+
+} // namespace dosator

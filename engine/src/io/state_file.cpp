@@ -1,0 +1,225 @@
+#include "dosator/io/state_file.hpp"
+
+#include "dosator/error.hpp"
+#include "dosator/io/hdf5.hpp"
+#include "dosator_file.hpp"
+
+#include <limits>
+#include <set>
+#include <stdexcept>
+#include <type_traits>
+
+namespace dosator {
+
+namespace {
+
+constexpr std::int64_t state_format_version = 1;
+const std::set<std::string> state_reserved{"format", "format_version", "time", "steps"};
+
+// ---- writing ----------------------------------------------------------------------------------------------
+
+void write_history(const h5::Group& g, const std::vector<ContactHistory>& h) {
+  std::vector<Vec3> spring(h.size());
+  std::vector<double> delta_max(h.size());
+  std::vector<std::uint8_t> sliding(h.size());
+  for (std::size_t k = 0; k < h.size(); ++k) {
+    spring[k] = h[k].spring;
+    delta_max[k] = h[k].delta_max;
+    sliding[k] = h[k].sliding;
+  }
+  g.write("spring", spring);
+  g.write("delta_max", delta_max);
+  g.write("sliding", sliding);
+}
+
+void write_particles(const h5::File& f, const Particles& p) {
+  h5::Group g = f.create_group("particles");
+  g.set_uint64_attribute("count", p.size());
+  g.set_uint64_attribute("next_id", p.next_id);
+  p.for_each_field([&](const char* name, const char* unit, const auto& values) {
+    h5::Dataset d = g.write(name, values);
+    if (*unit != '\0') d.set_string_attribute("units", unit);
+  });
+}
+
+void write_neighbour_list(const h5::File& f, const NeighbourList& l) {
+  h5::Group g = f.create_group("neighbour_list");
+  g.set_double_attribute("skin", l.skin);
+  g.set_int64_attribute("builds", static_cast<std::int64_t>(l.builds));
+  g.write("row_start", l.row_start);
+  g.write("partner", l.partner);
+  g.write("slab_start", l.slab_start);
+  g.write("position_at_build", l.position_at_build).set_string_attribute("units", "m");
+  h5::Group h = g.create_group("history");
+  write_history(h, l.history);
+}
+
+void write_wall_history(const h5::File& f, const std::vector<std::vector<ContactHistory>>& wall_history) {
+  h5::Group g = f.create_group("wall_history");
+  g.set_int64_attribute("slots", static_cast<std::int64_t>(wall_history.size()));
+  for (std::size_t w = 0; w < wall_history.size(); ++w) {
+    h5::Group slot = g.create_group("slot_" + std::to_string(w));
+    write_history(slot, wall_history[w]);
+  }
+}
+
+// ---- reading ----------------------------------------------------------------------------------------------
+
+std::vector<ContactHistory> read_history(const h5::Group& g) {
+  const std::vector<Vec3> spring = g.open_dataset("spring").read_vec3();
+  const std::vector<double> delta_max = g.open_dataset("delta_max").read_double();
+  const std::vector<std::uint8_t> sliding = g.open_dataset("sliding").read_uint8();
+  if (delta_max.size() != spring.size() || sliding.size() != spring.size())
+    g.fail("spring, delta_max and sliding have " + std::to_string(spring.size()) + ", " +
+           std::to_string(delta_max.size()) + " and " + std::to_string(sliding.size()) + " entries");
+  std::vector<ContactHistory> h(spring.size());
+  for (std::size_t k = 0; k < h.size(); ++k) {
+    h[k].spring = spring[k];
+    h[k].delta_max = delta_max[k];
+    h[k].sliding = sliding[k];
+  }
+  return h;
+}
+
+Particles read_particles(const h5::File& f) {
+  h5::Group g = f.open_group("particles");
+  Particles p;
+  p.next_id = g.uint64_attribute("next_id");
+  p.for_each_field([&](const char* name, const char*, auto& values) {
+    values = g.open_dataset(name).read<typename std::decay_t<decltype(values)>::value_type>();
+  });
+  if (g.uint64_attribute("count") != p.size())
+    g.fail("attribute 'count' does not match the length of /particles/position");
+  return p;
+}
+
+NeighbourList read_neighbour_list(const h5::File& f) {
+  h5::Group g = f.open_group("neighbour_list");
+  NeighbourList l;
+  l.skin = g.double_attribute("skin");
+  l.builds = static_cast<long>(g.int64_attribute("builds"));
+  l.row_start = g.open_dataset("row_start").read_uint32();
+  l.partner = g.open_dataset("partner").read_uint32();
+  l.slab_start = g.open_dataset("slab_start").read_uint32();
+  l.position_at_build = g.open_dataset("position_at_build").read_vec3();
+  l.history = read_history(g.open_group("history"));
+  return l;
+}
+
+std::vector<std::vector<ContactHistory>> read_wall_history(const h5::File& f) {
+  h5::Group g = f.open_group("wall_history");
+  const std::int64_t slots = g.int64_attribute("slots");
+  if (slots < 0 || slots > 1'000'000)
+    g.fail("attribute 'slots' = " + std::to_string(slots) + " is out of range");
+  std::vector<std::vector<ContactHistory>> wall_history;
+  for (std::int64_t w = 0; w < slots; ++w)
+    wall_history.push_back(read_history(g.open_group("slot_" + std::to_string(w))));
+  return wall_history;
+}
+
+// ---- consistency ------------------------------------------------------------------------------------------
+// Array lengths and CSR indices, so that a restored simulation cannot index out of bounds. `fail` throws.
+
+template <class Fail>
+void validate_particles(const Particles& p, const Fail& fail) {
+  const std::size_t n = p.size();
+  p.for_each_field([&](const char* name, const char*, const auto& values) {
+    if (values.size() != n)
+      fail(std::string("/particles/") + name + " has " + std::to_string(values.size()) +
+           " entries, /particles/position has " + std::to_string(n));
+  });
+  if (n > std::numeric_limits<std::uint32_t>::max()) fail("too many particles");
+}
+
+template <class Fail>
+void validate_rows(const NeighbourList& l, std::size_t n, const Fail& fail) {
+  if (l.row_start.empty()) {
+    if (!l.partner.empty()) fail("/neighbour_list/partner is not empty but row_start is");
+    return;
+  }
+  if (l.row_start.size() != n + 1)
+    fail("/neighbour_list/row_start has " + std::to_string(l.row_start.size()) + " entries for " +
+         std::to_string(n) + " particles");
+  if (l.row_start[0] != 0 || l.row_start.back() != l.partner.size())
+    fail("/neighbour_list/row_start does not span /neighbour_list/partner");
+  for (std::size_t i = 0; i < n; ++i)
+    if (l.row_start[i + 1] < l.row_start[i])
+      fail("/neighbour_list/row_start decreases at " + std::to_string(i));
+}
+
+template <class Fail>
+void validate_neighbour_list(const NeighbourList& l, std::size_t n, const Fail& fail) {
+  validate_rows(l, n, fail);
+  for (std::size_t k = 0; k < l.partner.size(); ++k)
+    if (l.partner[k] >= n)
+      fail("/neighbour_list/partner[" + std::to_string(k) + "] = " + std::to_string(l.partner[k]) +
+           " >= " + std::to_string(n));
+  if (l.history.size() != l.partner.size())
+    fail("/neighbour_list/history has " + std::to_string(l.history.size()) + " entries, partner has " +
+         std::to_string(l.partner.size()));
+  if (!l.slab_start.empty()) {
+    if (l.slab_start.size() < 2 || l.slab_start.front() != 0 || l.slab_start.back() != n)
+      fail("/neighbour_list/slab_start does not span the particles");
+    for (std::size_t k = 1; k < l.slab_start.size(); ++k)
+      if (l.slab_start[k] < l.slab_start[k - 1])
+        fail("/neighbour_list/slab_start decreases at " + std::to_string(k));
+  }
+  if (!l.position_at_build.empty() && l.position_at_build.size() != n)
+    fail("/neighbour_list/position_at_build has " + std::to_string(l.position_at_build.size()) +
+         " entries for " + std::to_string(n) + " particles");
+  if (l.builds < 0) fail("/neighbour_list: negative builds");
+}
+
+void validate_state(const Simulation::State& s, const std::string& file) {
+  auto fail = [&](const std::string& what) { throw InputError(file + ": inconsistent state file: " + what); };
+  const std::size_t n = s.particles.size();
+  validate_particles(s.particles, fail);
+  validate_neighbour_list(s.list, n, fail);
+  for (std::size_t w = 0; w < s.wall_history.size(); ++w)
+    if (s.wall_history[w].size() != n)
+      fail("/wall_history/slot_" + std::to_string(w) + " has " + std::to_string(s.wall_history[w].size()) +
+           " entries for " + std::to_string(n) + " particles");
+  if (s.steps < 0) fail("negative step count");
+}
+
+} // namespace
+
+void write_state(const std::filesystem::path& path, const Simulation::State& s,
+                 const std::map<std::string, std::string>& text_attributes,
+                 const std::map<std::string, double>& number_attributes) {
+  detail::check_attribute_names(text_attributes, number_attributes, state_reserved, path);
+  write_hdf5_atomically(path, [&](h5::File& f) {
+    detail::write_root_attributes(f, "dosator-state", state_format_version, text_attributes,
+                                  number_attributes);
+    f.set_double_attribute("time", s.time);
+    f.set_int64_attribute("steps", static_cast<std::int64_t>(s.steps));
+    write_particles(f, s.particles);
+    write_neighbour_list(f, s.list);
+    write_wall_history(f, s.wall_history);
+  });
+}
+
+Simulation::State read_state(const std::filesystem::path& path, std::map<std::string, std::string>* text_out,
+                             std::map<std::string, double>* numbers_out) {
+  h5::File f = detail::open_dosator_file(path, "dosator-state", state_format_version,
+                                         "dosator state (bed/checkpoint) file");
+  Simulation::State s;
+  std::map<std::string, std::string> text;
+  std::map<std::string, double> numbers;
+  try {
+    detail::read_root_attributes(f, state_reserved, text, numbers);
+    s.time = f.double_attribute("time");
+    s.steps = static_cast<long>(f.int64_attribute("steps"));
+    s.particles = read_particles(f);
+    s.list = read_neighbour_list(f);
+    s.wall_history = read_wall_history(f);
+  } catch (const h5::Error& e) {
+    throw InputError(e.what());
+  }
+  validate_state(s, path.string());
+  if (text_out != nullptr) *text_out = std::move(text);
+  if (numbers_out != nullptr) *numbers_out = std::move(numbers);
+  return s;
+}
+
+} // namespace dosator
