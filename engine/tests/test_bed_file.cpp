@@ -2,7 +2,7 @@
 // is named, what is not a bed (no floor, two walls, a non-positive box) is refused, and `dosator bed`'s
 // attributes are the ones it always wrote.
 #include "dosator/error.hpp"
-#include "dosator/io/hdf5_io.hpp"
+#include "dosator/io/state_file.hpp"
 #include "dosator/process/bed.hpp"
 #include "dosator/process/bed_file.hpp"
 #include "dosator/version.hpp"

@@ -1,10 +1,11 @@
 // Dosing-process tests (issue 4): mass accounting, the three filling stages, 1 vs 2 threads, checkpoint and
 // resume, bed round trip. They run on a reduced bed (coarse particles, small box) so each takes seconds.
 #include "dosator/error.hpp"
-#include "dosator/io/hdf5_io.hpp"
 #include "dosator/process/bed.hpp"
 #include "dosator/process/bed_file.hpp"
 #include "dosator/process/dose.hpp"
+#include "dosator/io/state_file.hpp"
+#include "dosator/io/trace_file.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 #include "dosator/error.hpp"
-#include "dosator/io/hdf5_io.hpp"
+#include "dosator/io/state_file.hpp"
 #include "dosator/io/liggghts_io.hpp"
 #include "dosator/process/bed.hpp"
 #include "dosator/process/bed_file.hpp"

@@ -1,8 +1,8 @@
 #include "dosator/error.hpp"
-#include "dosator/io/hdf5_io.hpp"
 #include "dosator/process/bed.hpp"
 #include "dosator/process/bed_file.hpp"
 #include "dosator/process/step.hpp"
+#include "dosator/io/state_file.hpp"
 
 #include "test_support.hpp"
 

@@ -1,7 +1,7 @@
 // The trace recorder (process/trace_recorder.hpp): rows sampled together in registration order, a Trace with
 // the names and units in that order, a partial trace restored for a resumed run.
 #include "dosator/error.hpp"
-#include "dosator/io/hdf5_io.hpp"
+#include "dosator/io/trace_file.hpp"
 #include "dosator/process/trace_recorder.hpp"
 
 #include "test_support.hpp"

@@ -4,6 +4,9 @@
 #include "dosator/validation/validation.hpp"
 
 #include "dosator/io/config.hpp"
+#include "dosator/io/atomic_file.hpp"
+#include "dosator/io/hdf5.hpp"
+#include "dosator/io/state_file.hpp"
 #include "dosator/error.hpp"
 #include "dosator/version.hpp"
 

@@ -3,7 +3,7 @@
 #include "dosator/core/timestep.hpp"
 #include "dosator/error.hpp"
 #include "dosator/io/config.hpp"
-#include "dosator/io/hdf5_io.hpp"
+#include "dosator/io/state_file.hpp"
 #include "dosator/process/bed.hpp"
 #include "dosator/process/bed_file.hpp"
 #include "dosator/process/dose.hpp"

@@ -1,10 +1,11 @@
-// Checkpoints of a dosing run: the complete simulation state (io/hdf5_io.hpp write_state, from which the run
+// Checkpoints of a dosing run: the complete simulation state (io/state_file.hpp write_state, from which the run
 // continues bitwise identically) tagged with the configuration and the bed it belongs to, written together
 // with a valid partial trace; and reading them back for --resume with the checks that the three belong
 // together.
 #pragma once
 #include "dosator/core/simulation.hpp"
-#include "dosator/io/hdf5_io.hpp"
+#include "dosator/io/state_file.hpp"
+#include "dosator/io/trace_file.hpp"
 
 #include <filesystem>
 #include <string>

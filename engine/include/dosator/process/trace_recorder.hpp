@@ -1,9 +1,9 @@
 // Records a time series row by row: each row (a trace dataset) is registered once with its name, unit and
 // the callable that samples it; record() appends one sample of every row, in registration order. The
-// result is a Trace (io/hdf5_io.hpp) with the datasets in that order; a partial trace restores the columns
+// result is a Trace (io/trace_file.hpp) with the datasets in that order; a partial trace restores the columns
 // so that a resumed run appends to them.
 #pragma once
-#include "dosator/io/hdf5_io.hpp"
+#include "dosator/io/trace_file.hpp"
 
 #include <cstddef>
 #include <filesystem>
