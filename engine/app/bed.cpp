@@ -1,0 +1,69 @@
+// dosator bed: create a settled powder bed (docs/bed-and-dose.md).
+#include "subcommand.hpp"
+
+#include "console.hpp"
+#include "dosator/io/hdf5_io.hpp"
+#include "dosator/process/bed.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace dosator::app {
+
+namespace {
+
+struct BedArguments {
+  std::string file, out;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool force_dt = false, quiet = false;
+};
+
+int run_bed(const BedArguments& a) {
+  BedConfig c = load_bed_config(a.file, a.sets);
+  if (a.threads > 0) c.threads = a.threads;
+  c.force_dt = a.force_dt;
+  BedReport report;
+  Simulation sim = create_bed(c, report, [&](double t, double rms, double rate) {
+    if (!a.quiet)
+      std::fprintf(
+          stderr,
+          "dosator bed: t = %7.2f ms, rms speed %.3e m/s (settled below %.1e), %.2f M particle-steps/s%s",
+          t * 1e3, rms, c.settle_rms_speed, rate / 1e6, progress_end());
+  });
+  if (!a.quiet && progress_on_tty()) std::fprintf(stderr, "\n");
+  write_state(a.out, sim.state(),
+              {{"config", c.toml_text}, {"model", std::string(to_string(c.model))}, {"kind", "bed"}},
+              {{"bed_height", c.height},
+               {"box_x", c.box_x},
+               {"box_y", c.box_y},
+               {"density", c.material.density},
+               {"seed", static_cast<double>(c.seed)},
+               {"settling_velocity", c.settling_velocity},
+               {"bulk_density", report.bulk_density},
+               {"solid_fraction", report.solid_fraction},
+               {"dt", c.dt}});
+  if (!a.quiet) std::cout << report.describe() << "\nbed: " << a.out << "\n";
+  return 0;
+}
+
+} // namespace
+
+Subcommand add_bed(CLI::App& app) {
+  auto a = std::make_shared<BedArguments>();
+  CLI::App* bed = app.add_subcommand("bed", "Create a settled powder bed (docs/bed-and-dose.md)");
+  bed->add_option("BED", a->file, "bed configuration (TOML)")->required();
+  bed->add_option("--out", a->out, "bed file (HDF5)")->required();
+  bed->add_option("--set", a->sets, "override a key (repeatable)");
+  bed->add_option("--threads", a->threads, "OpenMP threads (results do not depend on it)");
+  bed->add_flag("--force-dt", a->force_dt, "run even if dt is unsafe");
+  bed->add_flag("--quiet", a->quiet, "no progress or report");
+  return {bed, [a] { return run_bed(*a); }};
+}
+
+} // namespace dosator::app

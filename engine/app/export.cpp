@@ -1,0 +1,42 @@
+// dosator export: a trace as CSV.
+#include "subcommand.hpp"
+
+#include "dosator/io/hdf5_io.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+namespace dosator::app {
+
+namespace {
+
+struct ExportArguments {
+  std::string trace, out;
+  bool csv = true;
+};
+
+int run_export(const ExportArguments& a) {
+  const Trace t = read_trace(a.trace);
+  const std::string path =
+      a.out.empty() ? std::filesystem::path(a.trace).replace_extension(".csv").string() : a.out;
+  write_trace_csv(path, t);
+  std::cout << "csv: " << path << "\n";
+  return 0;
+}
+
+} // namespace
+
+Subcommand add_export(CLI::App& app) {
+  auto a = std::make_shared<ExportArguments>();
+  CLI::App* exportcmd = app.add_subcommand("export", "Convert a trace to CSV");
+  exportcmd->add_option("TRACE", a->trace, "trace file (HDF5)")->required();
+  exportcmd->add_flag("--csv", a->csv, "write CSV (the default and only format)");
+  exportcmd->add_option("--out", a->out, "CSV path (default: TRACE with .csv)");
+  return {exportcmd, [a] { return run_export(*a); }};
+}
+
+} // namespace dosator::app
