@@ -1,5 +1,7 @@
 # Validation (issue 5, validation/README.md): the runs of the thesis' Table 4 as a regression gate.
-add_library(dosator_validation STATIC src/validation.cpp)
+# One file per concern (Table 4, manifest, comparison, report, child processes, the command): a glob.
+file(GLOB DOSATOR_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(dosator_validation STATIC ${DOSATOR_VALIDATION_SOURCES})
 target_include_directories(dosator_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(dosator_validation PUBLIC dosator_engine PRIVATE dosator_warnings)
 target_link_libraries(dosator PRIVATE dosator_validation)

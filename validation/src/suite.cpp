@@ -1,0 +1,234 @@
+// The suite manifest (validation/runs/<suite>/suite.toml) and the selection of runs.
+#include "dosator/validation/suite.hpp"
+
+#include "dosator/error.hpp"
+#include "text.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace dosator::validation {
+
+const BedEntry& Suite::bed(const std::string& bed_name) const {
+  for (const BedEntry& b : beds)
+    if (b.name == bed_name) return b;
+  throw InputError(file.string() + ": no bed named \"" + bed_name + "\"");
+}
+
+fs::path suite_manifest(const fs::path& validation_dir, const std::string& name) {
+  if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
+    throw InputError("--suite " + name + ": a suite name is a folder name under validation/runs/");
+  return validation_dir / "runs" / name / "suite.toml";
+}
+
+namespace {
+
+// Reads the keys of one TOML table and, at finish(), rejects the keys nobody asked for.
+class TableReader {
+public:
+  TableReader(const toml::table& t, std::string where) : t_(t), where_(std::move(where)) {}
+  std::string string(const std::string& key, bool required, const std::string& fallback = {}) {
+    used_.insert(key);
+    const toml::node* n = t_.get(key);
+    if (!n) {
+      if (required) throw InputError(where_ + ": missing key \"" + key + "\"");
+      return fallback;
+    }
+    const auto v = n->value<std::string>();
+    if (!v) throw InputError(where_ + ": " + key + " must be a string");
+    return *v;
+  }
+  double number(const std::string& key, bool required, double fallback = 0) {
+    used_.insert(key);
+    const toml::node* n = t_.get(key);
+    if (!n) {
+      if (required) throw InputError(where_ + ": missing key \"" + key + "\"");
+      return fallback;
+    }
+    const auto v = n->value<double>();
+    if (!v || !std::isfinite(*v)) throw InputError(where_ + ": " + key + " must be a finite number");
+    return *v;
+  }
+  bool boolean(const std::string& key, bool fallback) {
+    used_.insert(key);
+    const toml::node* n = t_.get(key);
+    if (!n) return fallback;
+    const auto v = n->value<bool>();
+    if (!v) throw InputError(where_ + ": " + key + " must be true or false");
+    return *v;
+  }
+  void skip(const std::string& key) { used_.insert(key); }
+  void finish() const {
+    for (const auto& [k, v] : t_)
+      if (!used_.count(std::string(k.str())))
+        throw InputError(where_ + ": unknown key \"" + std::string(k.str()) + "\"");
+  }
+
+private:
+  const toml::table& t_;
+  std::string where_;
+  std::set<std::string> used_;
+};
+
+const toml::array* array_of_tables(const toml::table& root, const std::string& key,
+                                   const std::string& where) {
+  const toml::node* n = root.get(key);
+  if (!n) return nullptr;
+  const toml::array* a = n->as_array();
+  if (!a || !a->is_array_of_tables())
+    throw InputError(where + ": " + key + " must be an array of tables [[" + key + "]]");
+  return a;
+}
+
+toml::table parse_manifest(const fs::path& file) {
+  try {
+    return toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    std::ostringstream m;
+    m << file.string() << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
+      << e.description();
+    throw InputError(m.str());
+  }
+}
+
+Tolerance read_tolerance(const toml::node& t, const std::string& where) {
+  if (!t.as_table()) throw InputError(where + ": tolerance must be a table");
+  TableReader tr(*t.as_table(), where + ": [tolerance]");
+  Tolerance tolerance;
+  tolerance.rel = tr.number("rel", false, 0);
+  tolerance.abs = tr.number("abs", false, 0);
+  tr.finish();
+  if (tolerance.rel < 0 || tolerance.abs < 0)
+    throw InputError(where + ": [tolerance] rel and abs must be >= 0");
+  return tolerance;
+}
+
+// The [[bed]] entries; `names` collects the names of beds and runs (each used once).
+void read_beds(const toml::table& root, const fs::path& dir, const std::string& where,
+               std::set<std::string>& names, Suite& s) {
+  const toml::array* beds = array_of_tables(root, "bed", where);
+  if (!beds) return;
+  for (std::size_t k = 0; k < beds->size(); ++k) {
+    TableReader br(*beds->get(k)->as_table(), where + ": [[bed]] #" + std::to_string(k + 1));
+    BedEntry b;
+    b.name = br.string("name", true);
+    b.config = (dir / br.string("config", true)).lexically_normal();
+    br.finish();
+    if (!names.insert(b.name).second) throw InputError(where + ": the name \"" + b.name + "\" is used twice");
+    if (!fs::exists(b.config))
+      throw InputError(where + ": bed " + b.name + ": no such file " + b.config.string());
+    s.beds.push_back(b);
+  }
+}
+
+RunEntry read_run(const toml::table& t, const fs::path& dir, const std::string& at) {
+  TableReader rr(t, at);
+  RunEntry e;
+  e.name = rr.string("name", true);
+  const double row = rr.number("table4_run", true);
+  if (row != std::floor(row) || row < 1) throw InputError(at + ": table4_run must be a run number >= 1");
+  e.table4_run = static_cast<int>(row);
+  e.model = rr.string("model", true);
+  if (e.model != "luding" && e.model != "hertz")
+    throw InputError(at + ": model must be \"luding\" or \"hertz\"");
+  e.bed = rr.string("bed", true);
+  e.config = (dir / rr.string("config", true)).lexically_normal();
+  e.estimated_particles = rr.number("estimated_particles", false, 0);
+  e.estimated_steps = rr.number("estimated_steps", false, 0);
+  rr.finish();
+  return e;
+}
+
+void read_runs(const toml::table& root, const fs::path& dir, const std::string& where,
+               std::set<std::string>& names, Suite& s) {
+  const toml::array* runs = array_of_tables(root, "run", where);
+  if (!runs) return;
+  for (std::size_t k = 0; k < runs->size(); ++k) {
+    const std::string at = where + ": [[run]] #" + std::to_string(k + 1);
+    RunEntry e = read_run(*runs->get(k)->as_table(), dir, at);
+    if (!names.insert(e.name).second) throw InputError(where + ": the name \"" + e.name + "\" is used twice");
+    if (!fs::exists(e.config)) throw InputError(at + " (" + e.name + "): no such file " + e.config.string());
+    (void)s.bed(e.bed);
+    s.runs.push_back(e);
+  }
+}
+
+} // namespace
+
+Suite load_suite(const fs::path& manifest) {
+  if (!fs::exists(manifest)) throw InputError(manifest.string() + ": no such suite manifest");
+  Suite s;
+  s.file = fs::absolute(manifest).lexically_normal();
+  const fs::path dir = s.file.parent_path();
+  const toml::table root = parse_manifest(s.file);
+  const std::string where = s.file.string();
+  TableReader r(root, where);
+  s.name = r.string("suite", true);
+  s.description = r.string("description", false);
+  s.table4 = (dir / r.string("table4", true)).lexically_normal();
+  const std::string ref = r.string("reference", false);
+  if (!ref.empty()) s.reference_dir = (dir / ref).lexically_normal();
+  s.reuse = r.boolean("reuse", false);
+  r.skip("tolerance");
+  if (const toml::node* t = root.get("tolerance")) s.tolerance = read_tolerance(*t, where);
+  std::set<std::string> names;
+  r.skip("bed");
+  read_beds(root, dir, where, names, s);
+  r.skip("run");
+  read_runs(root, dir, where, names, s);
+  r.finish();
+  if (s.runs.empty()) throw InputError(where + ": the suite lists no [[run]]");
+  return s;
+}
+
+std::vector<int> parse_run_list(const std::string& text) {
+  std::vector<int> out;
+  const std::string where = "--runs " + text;
+  auto one = [&](const std::string& s) {
+    const double v = parse_number(s, where);
+    if (v != std::floor(v) || v < 1 || v > 1e6)
+      throw InputError(cat({where, ": \"", s, "\" is not a run number"}));
+    return static_cast<int>(v);
+  };
+  for (const std::string& item : split(text, ',')) {
+    const auto dash = item.find('-');
+    if (dash == std::string::npos) {
+      out.push_back(one(item));
+    } else {
+      const int a = one(item.substr(0, dash)), b = one(item.substr(dash + 1));
+      if (b < a) throw InputError(cat({where, ": the range ", item, " is empty"}));
+      for (int v = a; v <= b; ++v)
+        out.push_back(v);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+std::vector<RunEntry> select_runs(const Suite& suite, const std::vector<int>& runs,
+                                  const std::string& model) {
+  if (!model.empty() && model != "all" && model != "luding" && model != "hertz")
+    throw InputError("--model " + model + ": must be luding, hertz or all");
+  for (int r : runs)
+    if (std::none_of(suite.runs.begin(), suite.runs.end(),
+                     [&](const RunEntry& e) { return e.table4_run == r; }))
+      throw InputError("--runs: suite " + suite.name + " has no Table 4 run " + std::to_string(r));
+  std::vector<RunEntry> out;
+  for (const RunEntry& e : suite.runs) {
+    if (!runs.empty() && !std::binary_search(runs.begin(), runs.end(), e.table4_run)) continue;
+    if (!model.empty() && model != "all" && e.model != model) continue;
+    out.push_back(e);
+  }
+  if (out.empty())
+    throw InputError("suite " + suite.name + ": no run matches the selection (--runs, --model)");
+  return out;
+}
+
+} // namespace dosator::validation

@@ -1,0 +1,210 @@
+// Child processes and the job scheduler of `dosator validate`.
+#include "tasks.hpp"
+
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <fcntl.h>
+#include <fstream>
+#include <spawn.h>
+#include <stdexcept>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+extern char** environ; // NOLINT: POSIX
+
+namespace fs = std::filesystem;
+
+namespace dosator::validation {
+
+namespace {
+
+std::atomic<bool> validate_stop{false};
+extern "C" void validate_on_signal(int /*sig*/) {
+  validate_stop.store(true);
+}
+
+} // namespace
+
+std::string quote_command(const std::vector<std::string>& argv) {
+  std::string s;
+  for (const std::string& a : argv) {
+    if (!s.empty()) s += ' ';
+    if (a.find_first_of(" '\"\\$") == std::string::npos)
+      s += a;
+    else
+      s += "'" + a + "'";
+  }
+  return s;
+}
+
+pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addclose(&actions, STDIN_FILENO);
+  std::vector<char*> args;
+  args.reserve(argv.size() + 1);
+  for (const std::string& a : argv)
+    args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0].c_str(), &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
+  return pid;
+}
+
+bool wait_succeeded(pid_t pid) {
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+std::string log_tail(const fs::path& log, std::size_t lines) {
+  std::ifstream in(log);
+  std::vector<std::string> all;
+  std::string line;
+  while (std::getline(in, line))
+    all.push_back(line);
+  std::string out;
+  for (std::size_t k = all.size() > lines ? all.size() - lines : 0; k < all.size(); ++k)
+    out += "    | " + all[k] + "\n";
+  return out;
+}
+
+bool complete_trace(const fs::path& trace) {
+  return fs::exists(trace) && !fs::exists(fs::path(trace.string() + ".checkpoint.h5"));
+}
+
+namespace {
+
+// The scheduler's state: the tasks and how many are running or finished.
+class Scheduler {
+public:
+  Scheduler(std::vector<Task>& tasks, int jobs) : tasks_(tasks), jobs_(jobs) {
+    for (const Task& t : tasks_)
+      if (t.state == TaskState::reused) ++finished_;
+  }
+
+  // Returns false if interrupted.
+  bool run() {
+    while (true) {
+      if (validate_stop.load() && !signalled_) stop_children();
+      fail_dependents();
+      while (!signalled_ && running_ < jobs_ && start_next()) {
+      }
+      if (running_ == 0) break;
+      int status = 0;
+      const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+      if (pid == 0 || (pid < 0 && errno == EINTR)) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        continue;
+      }
+      if (pid < 0) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+      finish(pid, status);
+    }
+    return !signalled_;
+  }
+
+private:
+  void stop_children() {
+    signalled_ = true;
+    std::fprintf(stderr,
+                 "dosator validate: interrupted; stopping the running jobs (they write checkpoints)\n");
+    for (Task& t : tasks_)
+      if (t.state == TaskState::running) ::kill(t.pid, SIGTERM);
+  }
+
+  // Dependencies that failed fail their runs.
+  void fail_dependents() {
+    for (Task& t : tasks_)
+      if (t.state == TaskState::pending && t.dependency >= 0 &&
+          tasks_[t.dependency].state == TaskState::failed) {
+        t.state = TaskState::failed;
+        t.exit_code = -1;
+        ++finished_;
+      }
+  }
+
+  bool ready(const Task& t) const {
+    if (t.state != TaskState::pending) return false;
+    return t.dependency < 0 || tasks_[t.dependency].state == TaskState::done ||
+           tasks_[t.dependency].state == TaskState::reused;
+  }
+
+  // The ready task to start next: beds first, then the most expensive; -1 if none.
+  int next_task() const {
+    int best = -1;
+    for (std::size_t k = 0; k < tasks_.size(); ++k) {
+      const Task& t = tasks_[k];
+      if (!ready(t)) continue;
+      if (best < 0) {
+        best = static_cast<int>(k);
+        continue;
+      }
+      const Task& b = tasks_[best];
+      if ((t.is_bed && !b.is_bed) || (t.is_bed == b.is_bed && t.cost > b.cost)) best = static_cast<int>(k);
+    }
+    return best;
+  }
+
+  bool start_next() {
+    const int best = next_task();
+    if (best < 0) return false;
+    Task& t = tasks_[best];
+    fs::create_directories(t.log.parent_path());
+    t.pid = spawn(t.argv, t.log);
+    t.start = std::chrono::steady_clock::now();
+    t.state = TaskState::running;
+    ++running_;
+    std::printf("        start %s (log %s)\n", t.name.c_str(), t.log.c_str());
+    std::fflush(stdout);
+    return true;
+  }
+
+  void finish(pid_t pid, int status) {
+    for (Task& t : tasks_) {
+      if (t.state != TaskState::running || t.pid != pid) continue;
+      --running_;
+      ++finished_;
+      t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t.start).count();
+      t.exit_code =
+          WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+      t.state = t.exit_code == 0 ? TaskState::done : TaskState::failed;
+      if (t.exit_code == 0) {
+        std::printf("[%zu/%zu] done  %s (%.0f s)\n", finished_, tasks_.size(), t.name.c_str(), t.seconds);
+      } else {
+        std::printf("[%zu/%zu] FAILED %s (exit %d after %.0f s): %s\n%s", finished_, tasks_.size(),
+                    t.name.c_str(), t.exit_code, t.seconds, quote_command(t.argv).c_str(),
+                    log_tail(t.log, 15).c_str());
+      }
+      std::fflush(stdout);
+    }
+  }
+
+  std::vector<Task>& tasks_;
+  int jobs_;
+  std::size_t finished_ = 0;
+  int running_ = 0;
+  bool signalled_ = false;
+};
+
+} // namespace
+
+bool run_tasks(std::vector<Task>& tasks, int jobs) {
+  validate_stop.store(false);
+  auto old_int = std::signal(SIGINT, validate_on_signal);
+  auto old_term = std::signal(SIGTERM, validate_on_signal);
+  const bool completed = Scheduler(tasks, jobs).run();
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
+  return completed;
+}
+
+} // namespace dosator::validation

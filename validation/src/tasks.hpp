@@ -1,0 +1,46 @@
+// The suite's beds and runs as child `dosator` processes (private to dosator_validation). OpenMP's thread
+// count is per process, so independent runs in parallel are separate processes, each with --threads.
+#pragma once
+#include <chrono>
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <sys/types.h>
+#include <vector>
+
+namespace dosator::validation {
+
+enum class TaskState { pending, running, done, failed, reused };
+
+struct Task {
+  bool is_bed = false;
+  std::string name;
+  std::vector<std::string> argv;
+  std::filesystem::path log, output;
+  int dependency = -1; // index of the bed task a run needs
+  double cost = 0;
+  TaskState state = TaskState::pending;
+  pid_t pid = -1;
+  std::chrono::steady_clock::time_point start;
+  double seconds = 0;
+  int exit_code = 0;
+};
+
+// The command as a shell would take it (arguments with blanks or quotes in single quotes).
+std::string quote_command(const std::vector<std::string>& argv);
+// Starts argv[0] with stdout and stderr into `log`, stdin closed.
+pid_t spawn(const std::vector<std::string>& argv, const std::filesystem::path& log);
+// Waits for a child; true if it exited with 0.
+bool wait_succeeded(pid_t pid);
+// The last `lines` lines of a log, indented for the summary.
+std::string log_tail(const std::filesystem::path& log, std::size_t lines);
+
+// A dose's trace is complete once its checkpoint is gone (the dose removes it at the end).
+bool complete_trace(const std::filesystem::path& trace);
+
+// Runs the tasks, at most `jobs` at once: beds first, then the ready runs, the most expensive first. SIGINT
+// and SIGTERM (handled while it runs) stop the running children, which write checkpoints. Returns false if
+// interrupted.
+bool run_tasks(std::vector<Task>& tasks, int jobs);
+
+} // namespace dosator::validation

@@ -1,0 +1,19 @@
+// Small text helpers of the suite runner (private to dosator_validation).
+#pragma once
+#include <initializer_list>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace dosator::validation {
+
+std::string strprintf(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string trim(const std::string& s);
+// The items between `sep`, trimmed; a trailing separator gives a last empty item.
+std::vector<std::string> split(const std::string& s, char sep);
+// A finite number that fills `text` entirely; InputError naming `where` otherwise.
+double parse_number(const std::string& text, const std::string& where);
+// Concatenation without temporaries (error messages built inside loops).
+std::string cat(std::initializer_list<std::string_view> parts);
+
+} // namespace dosator::validation
