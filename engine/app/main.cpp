@@ -52,6 +52,7 @@ int main(int argc, char** argv) try {
   app.set_version_flag("--version", std::string("dosator ") + dosator::version);
   app.require_subcommand(1);
   std::vector<dosator::app::Subcommand> commands;
+  commands.reserve(dosator::app::subcommands.size());
   for (const auto add : dosator::app::subcommands)
     commands.push_back(add(app));
   try {
