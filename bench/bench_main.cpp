@@ -26,10 +26,10 @@
 // contacts/s (touching pairs evaluated), entries/particle, contacts/particle (touching pairs / N; the
 // coordination number is twice that), bytes/particle (capacities of the particle arrays and the
 // neighbour list after set-up / N; the rebuild's transient buffers are not counted).
-#include "dosator/contact/contact_law.hpp"
+#include "dosator/contact/laws.hpp"
 #include "dosator/core/neighbour_list.hpp"
-#include "dosator/process/packing.hpp"
 #include "dosator/core/simulation.hpp"
+#include "dosator/process/packing.hpp"
 
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -40,7 +40,8 @@
 #include <map>
 #include <memory>
 #include <stdexcept>
-#include <type_traits>
+#include <string>
+#include <string_view>
 
 namespace {
 
@@ -107,13 +108,13 @@ void set_threads(int threads) {
   omp_set_num_threads(threads);
 }
 
-template <ContactModelKind Model>
+template <class Model>
 void BM_Step(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   const Bed& b = bed(n);
   set_threads(threads);
-  Simulation sim(b.box, bench_settings(Model, threads), {Material{}});
+  Simulation sim(b.box, bench_settings(contact_model<Model>(), threads), {Material{}});
   sim.particles() = b.particles;
   sim.prepare();
   const long builds0 = sim.neighbour_list().builds;
@@ -141,12 +142,12 @@ void BM_Step(benchmark::State& state) {
 
 // The force evaluation alone (the engine's own compute_forces: zeroing + the pair loop; no walls here),
 // serial, through Simulation::reevaluate_forces, which does not advance the springs.
-template <ContactModelKind Model>
+template <class Model>
 void BM_PairLoop(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const Bed& b = bed(n);
   set_threads(1);
-  Simulation sim(b.box, bench_settings(Model, 1), {Material{}});
+  Simulation sim(b.box, bench_settings(contact_model<Model>(), 1), {Material{}});
   sim.particles() = b.particles;
   sim.prepare(); // list built, forces at t = 0
   const std::size_t touching = sim.contact_count();
@@ -166,9 +167,9 @@ void BM_PairLoop(benchmark::State& state) {
 
 // The law over the touching pairs of the packing; their kinematics computed once with pair_kinematics,
 // as Simulation::pair_forces does.
-template <ContactModelKind Model>
+template <class Model>
 void BM_ContactLaw(benchmark::State& state) {
-  using Law = std::conditional_t<Model == ContactModelKind::hertz, HertzLaw, LudingLaw>;
+  using Law = LawOf<Model>;
   const auto n = static_cast<std::size_t>(state.range(0));
   const Bed& b = bed(n);
   Particles p = b.particles;
@@ -189,11 +190,8 @@ void BM_ContactLaw(benchmark::State& state) {
                                     Vec3{}, Vec3{}, Vec3{}));
     }
   const Material material{};
-  typename Law::Parameters table;
-  if constexpr (Model == ContactModelKind::hertz)
-    table = mix_hertz(material.hertz, material.hertz, false, material.density);
-  else
-    table = mix_luding(material.luding, material.luding, false);
+  const auto& parameters = law_parameters<Model>(material);
+  const typename Law::Parameters table = Model::mix(parameters, parameters, false, material.density);
   std::vector<ContactHistory> history(kin.size());
   Vec3 sink{};
   for (auto _ : state) {
@@ -292,12 +290,28 @@ void serial_args(benchmark::internal::Benchmark* b) { b->ArgName("N")->Unit(benc
 
 } // namespace
 
-BENCHMARK(BM_Step<ContactModelKind::hertz>)->Apply(step_args)->Name("BM_Step/hertz");
-BENCHMARK(BM_Step<ContactModelKind::luding>)->Apply(step_args)->Name("BM_Step/luding");
-BENCHMARK(BM_PairLoop<ContactModelKind::hertz>)->Name("BM_PairLoop/hertz")->Apply(serial_args)->Arg(10000)->Arg(100000);
-BENCHMARK(BM_PairLoop<ContactModelKind::luding>)->Name("BM_PairLoop/luding")->Apply(serial_args)->Arg(10000)->Arg(100000);
-BENCHMARK(BM_ContactLaw<ContactModelKind::hertz>)->Name("BM_ContactLaw/hertz")->Apply(serial_args)->Arg(100000);
-BENCHMARK(BM_ContactLaw<ContactModelKind::luding>)->Name("BM_ContactLaw/luding")->Apply(serial_args)->Arg(100000);
+// The per-law benchmarks, for every law of the registry (BM_Step/hertz, BM_Step/luding, ...), registered
+// before the ones below so that the run order stays: all BM_Step, all BM_PairLoop, all BM_ContactLaw.
+[[maybe_unused]] const bool law_benchmarks_registered = [] {
+  auto name = [](std::string_view bench, std::string_view law) {
+    return std::string(bench) + "/" + std::string(law);
+  };
+  ContactLaws::for_each([&]<class M>(LawTag<M>) {
+    benchmark::RegisterBenchmark(name("BM_Step", M::name).c_str(), BM_Step<M>)->Apply(step_args);
+  });
+  ContactLaws::for_each([&]<class M>(LawTag<M>) {
+    benchmark::RegisterBenchmark(name("BM_PairLoop", M::name).c_str(), BM_PairLoop<M>)
+        ->Apply(serial_args)
+        ->Arg(10000)
+        ->Arg(100000);
+  });
+  ContactLaws::for_each([&]<class M>(LawTag<M>) {
+    benchmark::RegisterBenchmark(name("BM_ContactLaw", M::name).c_str(), BM_ContactLaw<M>)
+        ->Apply(serial_args)
+        ->Arg(100000);
+  });
+  return true;
+}();
 BENCHMARK(BM_PairGeometry)
     ->ArgNames({"N", "scatter"})
     ->ArgsProduct({{100000}, {0, 1}})

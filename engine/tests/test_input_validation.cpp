@@ -6,7 +6,7 @@
 #include "dosator/process/contact_runner.hpp"
 #include "dosator/error.hpp"
 #include "dosator/core/neighbour_list.hpp"
-#include "dosator/contact/parameters.hpp"
+#include "dosator/contact/laws.hpp"
 #include "dosator/core/simulation.hpp"
 #include "dosator/core/timestep.hpp"
 

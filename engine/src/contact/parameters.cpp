@@ -1,21 +1,22 @@
 #include "dosator/contact/parameters.hpp"
 
+#include "dosator/contact/law_traits.hpp"
+
 #include "dosator/error.hpp"
 
 #include <cmath>
 #include <sstream>
+#include <string>
 
 namespace dosator {
 
-std::string_view to_string(ContactModelKind kind) {
-  return kind == ContactModelKind::hertz ? "hertz" : "luding";
-}
 std::string_view to_string(SlipVariant variant) {
-  return variant == SlipVariant::liggghts ? "liggghts" : "hold";
+  return slip_variant_names[static_cast<std::size_t>(variant)];
 }
 
 namespace {
-[[noreturn]] void fail(double value, std::string_view context, std::string_view name, std::string_view range) {
+[[noreturn]] void fail(double value, std::string_view context, std::string_view name,
+                       std::string_view range) {
   std::ostringstream msg;
   msg.precision(17);
   msg << context << (context.empty() ? "" : ": ") << name << " = " << value << " is out of range: must be "
@@ -41,34 +42,49 @@ void require_range(double value, double lo, bool lo_inclusive, double hi, bool h
   const bool ok_lo = lo_inclusive ? value >= lo : value > lo;
   const bool ok_hi = hi_inclusive ? value <= hi : value < hi;
   if (!(ok_lo && ok_hi) || !std::isfinite(value)) {
-    const std::string range = std::string(lo_inclusive ? "in [" : "in (") + fmt(lo) + ", " + fmt(hi) +
-                              (hi_inclusive ? "]" : ")");
+    const std::string range =
+        std::string(lo_inclusive ? "in [" : "in (") + fmt(lo) + ", " + fmt(hi) + (hi_inclusive ? "]" : ")");
     fail(value, context, name, range);
   }
 }
 
-void validate(const HertzParameters& p, std::string_view context) {
-  require_positive(p.youngs_modulus, context, "youngs_modulus");
-  // nu < 0.5 keeps Y_eff finite (Eq. 9); nu > -1 keeps G_eff positive (Eq. 10).
-  require_range(p.poisson_ratio, -1.0, false, 0.5, false, context, "poisson_ratio");
-  require_range(p.restitution, 0.0, false, 1.0, true, context, "restitution");
-  require_non_negative(p.friction, context, "friction");
-  require_non_negative(p.bond_number, context, "bond_number");
+namespace {
+// A bound as a range prints it: the number, or the parameter's name ("k1").
+std::string bound_text(const Bound& b, double value) {
+  return b.parameter.empty() ? fmt(value) : std::string(b.parameter);
+}
+// "k1 = 100": the value a parameter bound had.
+std::string bound_value(const Bound& b, double value) {
+  return std::string(b.parameter) + " = " + fmt(value);
 }
 
-void validate(const LudingParameters& p, std::string_view context) {
-  require_positive(p.k1, context, "k1");
-  if (!(p.k2max >= p.k1) || !std::isfinite(p.k2max))
-    fail(p.k2max, context, "k2max", ">= k1 = " + fmt(p.k1) + " (0 < k1 <= k2max)");
-  require_non_negative(p.kc, context, "kc");
-  require_range(p.phi_f, 0.0, true, 1.0, true, context, "phi_f");
-  if (!(p.f0 <= 0.0) || !std::isfinite(p.f0)) fail(p.f0, context, "f0", "<= 0 (a pull-off force is attractive)");
-  require_range(p.restitution, 0.0, false, 1.0, true, context, "restitution");
-  require_non_negative(p.mu_s, context, "mu_s");
-  if (!(p.mu_d >= 0.0 && p.mu_d <= p.mu_s))
-    fail(p.mu_d, context, "mu_d", "in [0, mu_s] with mu_s = " + fmt(p.mu_s));
-  require_positive(p.f_k, context, "f_k");
-  require_non_negative(p.f_gamma, context, "f_gamma");
+// One-sided: "> 0 and finite", ">= k1 = 100 (note)"; two-sided: "in (0, 1]", "in [0, mu_s] with mu_s = 0.8".
+std::string range_text(const Range& range, double lo, double hi) {
+  const bool has_lo = !range.lo.parameter.empty() || lo != -Range::inf;
+  const bool has_hi = !range.hi.parameter.empty() || hi != Range::inf;
+  std::ostringstream s;
+  if (has_lo && has_hi) {
+    s << (range.lo.inclusive ? "in [" : "in (") << bound_text(range.lo, lo) << ", "
+      << bound_text(range.hi, hi) << (range.hi.inclusive ? "]" : ")");
+    if (!range.lo.parameter.empty()) s << " with " << bound_value(range.lo, lo);
+    if (!range.hi.parameter.empty()) s << " with " << bound_value(range.hi, hi);
+  } else {
+    const Bound& b = has_lo ? range.lo : range.hi;
+    const double v = has_lo ? lo : hi;
+    s << (has_lo ? (b.inclusive ? ">= " : "> ") : (b.inclusive ? "<= " : "< "))
+      << (b.parameter.empty() ? fmt(v) : bound_value(b, v));
+    if (range.note.empty()) s << " and finite";
+  }
+  if (!range.note.empty()) s << " " << range.note;
+  return s.str();
+}
+} // namespace
+
+void require_in_range(double value, const Range& range, double lo, double hi, std::string_view context,
+                      std::string_view name) {
+  const bool ok_lo = range.lo.inclusive ? value >= lo : value > lo;
+  const bool ok_hi = range.hi.inclusive ? value <= hi : value < hi;
+  if (!(ok_lo && ok_hi) || !std::isfinite(value)) fail(value, context, name, range_text(range, lo, hi));
 }
 
 } // namespace dosator

@@ -44,28 +44,37 @@ ContactHistory Simulation::pair_history(std::size_t i, std::size_t j) const {
   return out;
 }
 
-void Simulation::prepare() {
-  const std::size_t m = materials_.size();
-  for (std::size_t k = 0; k < m; ++k) {
+void Simulation::validate_materials() const {
+  for (std::size_t k = 0; k < materials_.size(); ++k) {
     const std::string ctx = "material " + std::to_string(k);
     require_positive(materials_[k].density, ctx, "density");
-    if (settings_.model == ContactModelKind::hertz) validate(materials_[k].hertz, ctx + " [hertz]");
-    else validate(materials_[k].luding, ctx + " [luding]");
+    validate(settings_.model, materials_[k], ctx + " [" + std::string(to_string(settings_.model)) + "]");
   }
+}
+
+void Simulation::mix_pair_tables() {
+  const std::size_t m = materials_.size();
+  visit_contact_model(settings_.model, [&]<class Model>(LawTag<Model>) {
+    PairTable<Model>& table = std::get<PairTable<Model>>(pair_tables_);
+    table.particles.assign(m * m, {});
+    table.walls.assign(m * m, {});
+    for (std::size_t a = 0; a < m; ++a)
+      for (std::size_t b = 0; b < m; ++b) {
+        const auto& pa = law_parameters<Model>(materials_[a]);
+        const auto& pb = law_parameters<Model>(materials_[b]);
+        const double rho = 0.5 * (materials_[a].density + materials_[b].density);
+        table.particles[a * m + b] = Model::mix(pa, pb, false, rho);
+        table.walls[a * m + b] = Model::mix(pa, pb, true, materials_[a].density);
+      }
+  });
+}
+
+void Simulation::prepare() {
+  const std::size_t m = materials_.size();
+  validate_materials();
   for (std::uint16_t mat : particles_.material)
     if (mat >= m) throw InputError("particle: material index " + std::to_string(mat) + " is not defined");
-  hertz_pairs_.assign(m * m, {});
-  hertz_walls_.assign(m * m, {});
-  luding_pairs_.assign(m * m, {});
-  luding_walls_.assign(m * m, {});
-  for (std::size_t a = 0; a < m; ++a)
-    for (std::size_t b = 0; b < m; ++b) {
-      const double rho = 0.5 * (materials_[a].density + materials_[b].density);
-      hertz_pairs_[a * m + b] = mix_hertz(materials_[a].hertz, materials_[b].hertz, false, rho);
-      hertz_walls_[a * m + b] = mix_hertz(materials_[a].hertz, materials_[b].hertz, true, materials_[a].density);
-      luding_pairs_[a * m + b] = mix_luding(materials_[a].luding, materials_[b].luding, false);
-      luding_walls_[a * m + b] = mix_luding(materials_[a].luding, materials_[b].luding, true);
-    }
+  mix_pair_tables();
   if (settings_.skin == 0.0) {
     // Default skin: a quarter of the smallest radius. Rebuilds then happen about every
     // (r_min / 8) / (v_max dt) steps, e.g. every ~80 steps at 0.8 m/s, dt = 1e-7 s, r_min = 50 um.
@@ -158,13 +167,12 @@ void Simulation::compute_forces(double spring_dt) {
     p.force[i] = (-drag * p.mass[i]) * p.velocity[i];
     p.torque[i] = {};
   }
-  if (settings_.model == ContactModelKind::hertz) {
-    pair_forces<HertzLaw>(hertz_pairs_, spring_dt);
-    wall_forces<HertzLaw>(hertz_walls_, spring_dt);
-  } else {
-    pair_forces<LudingLaw>(luding_pairs_, spring_dt);
-    wall_forces<LudingLaw>(luding_walls_, spring_dt);
-  }
+  // One branch per law here; the loops below are templates over it, so its kernel inlines.
+  visit_contact_model(settings_.model, [&]<class Model>(LawTag<Model>) {
+    const PairTable<Model>& table = std::get<PairTable<Model>>(pair_tables_);
+    pair_forces<LawOf<Model>>(table.particles, spring_dt);
+    wall_forces<LawOf<Model>>(table.walls, spring_dt);
+  });
 }
 
 template <class Law>

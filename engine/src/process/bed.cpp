@@ -15,45 +15,6 @@
 
 namespace dosator {
 
-void read_material_tables(ConfigReader& r, ContactModelKind model, Material& m, const std::string& prefix) {
-  const std::string h = prefix + "hertz.", l = prefix + "luding.";
-  if (model == ContactModelKind::hertz) {
-    m.hertz.youngs_modulus = r.number(h + "youngs_modulus", m.hertz.youngs_modulus);
-    m.hertz.poisson_ratio = r.number(h + "poisson_ratio", m.hertz.poisson_ratio);
-    m.hertz.restitution = r.number(h + "restitution", m.hertz.restitution);
-    m.hertz.friction = r.number(h + "friction", m.hertz.friction);
-    m.hertz.bond_number = r.number(h + "bond_number", m.hertz.bond_number);
-    validate(m.hertz, r.context(prefix + "hertz"));
-  } else {
-    LudingParameters& p = m.luding;
-    p.k1 = r.number(l + "k1", p.k1);
-    p.k2max = r.number(l + "k2max", p.k2max);
-    p.kc = r.number(l + "kc", p.kc);
-    p.phi_f = r.number(l + "phi_f", p.phi_f);
-    p.f0 = r.number(l + "f0", p.f0);
-    p.restitution = r.number(l + "restitution", p.restitution);
-    p.mu_s = r.number(l + "mu_s", p.mu_s);
-    p.mu_d = r.number(l + "mu_d", p.mu_d);
-    p.f_k = r.number(l + "f_k", p.f_k);
-    p.f_gamma = r.number(l + "f_gamma", p.f_gamma);
-    p.slip_variant = r.choice(l + "slip_variant", to_string(p.slip_variant), {"liggghts", "hold"}) == "hold"
-                         ? SlipVariant::hold
-                         : SlipVariant::liggghts;
-    validate(p, r.context(prefix + "luding"));
-  }
-}
-
-void read_model_and_materials(ConfigReader& r, ContactModelKind& model, Material& particles, Material& wall,
-                              const std::string& wall_table) {
-  model = r.choice("model", to_string(model), {"hertz", "luding"}) == "hertz" ? ContactModelKind::hertz
-                                                                             : ContactModelKind::luding;
-  particles.density = r.number("particles.density", particles.density);
-  require_positive(particles.density, r.context("particles"), "density");
-  read_material_tables(r, model, particles, "");
-  wall = particles; // a wall has the particles' material unless its own table says otherwise
-  read_material_tables(r, model, wall, wall_table + ".");
-}
-
 BedConfig load_bed_config(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   ConfigReader r(file, overrides);
   BedConfig c;

@@ -1,43 +1,12 @@
 #include "dosator/process/contact_case.hpp"
 
 #include "dosator/io/config.hpp"
+#include "dosator/io/law_config.hpp"
 #include "dosator/error.hpp"
 
 #include <cmath>
 
 namespace dosator {
-
-namespace {
-
-HertzParameters read_hertz(ConfigReader& r) {
-  HertzParameters p;
-  p.youngs_modulus = r.number("hertz.youngs_modulus", p.youngs_modulus);
-  p.poisson_ratio = r.number("hertz.poisson_ratio", p.poisson_ratio);
-  p.restitution = r.number("hertz.restitution", p.restitution);
-  p.friction = r.number("hertz.friction", p.friction);
-  p.bond_number = r.number("hertz.bond_number", p.bond_number);
-  return p;
-}
-
-LudingParameters read_luding(ConfigReader& r) {
-  LudingParameters p;
-  p.k1 = r.number("luding.k1", p.k1);
-  p.k2max = r.number("luding.k2max", p.k2max);
-  p.kc = r.number("luding.kc", p.kc);
-  p.phi_f = r.number("luding.phi_f", p.phi_f);
-  p.f0 = r.number("luding.f0", p.f0);
-  p.restitution = r.number("luding.restitution", p.restitution);
-  p.mu_s = r.number("luding.mu_s", p.mu_s);
-  p.mu_d = r.number("luding.mu_d", p.mu_d);
-  p.f_k = r.number("luding.f_k", p.f_k);
-  p.f_gamma = r.number("luding.f_gamma", p.f_gamma);
-  p.slip_variant = r.choice("luding.slip_variant", "liggghts", {"liggghts", "hold"}) == "hold"
-                       ? SlipVariant::hold
-                       : SlipVariant::liggghts;
-  return p;
-}
-
-} // namespace
 
 void validate(const ContactCase& c, std::string_view context) {
   require_positive(c.radius, context, "radius");
@@ -56,16 +25,13 @@ void validate(const ContactCase& c, std::string_view context) {
   if (c.duration / c.dt > 2e9)
     throw InputError(std::string(context) + ": duration / dt = " + std::to_string(c.duration / c.dt) +
                      " steps is out of range: must be <= 2e9");
-  const std::string table = std::string(context) + " [" + std::string(to_string(c.model)) + "]";
-  if (c.model == ContactModelKind::hertz) validate(c.hertz, table);
-  else validate(c.luding, table);
+  validate(c.model, c, std::string(context) + " [" + std::string(to_string(c.model)) + "]");
 }
 
 ContactCase load_contact_case(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   ConfigReader r(file, overrides);
   ContactCase c;
-  c.model = r.choice("model", "hertz", {"hertz", "luding"}) == "hertz" ? ContactModelKind::hertz
-                                                                      : ContactModelKind::luding;
+  c.model = read_contact_model(r, c.model);
   c.partner = r.choice("partner", "wall", {"wall", "particle"}) == "wall" ? PartnerKind::wall
                                                                          : PartnerKind::particle;
   c.partner_fixed = r.boolean("partner_fixed", c.partner_fixed);
@@ -81,8 +47,7 @@ ContactCase load_contact_case(const std::filesystem::path& file, const std::vect
   c.duration = r.number("duration", c.duration);
   c.output_every = r.integer("output_every", c.output_every);
   // Only the chosen model's table may appear: a [luding] table in a Hertz case is a mistake.
-  if (c.model == ContactModelKind::hertz) c.hertz = read_hertz(r);
-  else c.luding = read_luding(r);
+  read_law_tables(r, c.model, c, "");
   r.finish();
   validate(c, r.source());
   return c;

@@ -15,12 +15,11 @@ ContactRunResult run_contact_case(const ContactCase& c, bool force_dt) {
   const double r_min = c.partner == PartnerKind::particle ? std::min(c.radius, c.partner_radius) : c.radius;
   const double speed = std::sqrt(c.vz * c.vz + c.vx * c.vx) + std::fabs(c.omega_y) * c.radius +
                        std::sqrt(2.0 * c.gravity * std::max(c.gap, 0.0));
-  result.time_step = time_step_report(c.model, c.hertz, c.luding, r_min, c.density, speed, c.dt);
+  result.time_step = time_step_report(c.model, c, r_min, c.density, speed, c.dt);
   check_time_step(result.time_step, force_dt, "contact case");
 
   Material material;
-  material.hertz = c.hertz;
-  material.luding = c.luding;
+  static_cast<LawTables&>(material) = c; // the case's tables (only the case's law's is used)
   material.density = c.density;
   SimulationSettings settings;
   settings.model = c.model;

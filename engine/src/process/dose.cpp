@@ -1,6 +1,7 @@
 #include "dosator/process/dose.hpp"
 
 #include "dosator/io/config.hpp"
+#include "dosator/io/law_config.hpp"
 #include "dosator/error.hpp"
 #include "dosator/core/timestep.hpp"
 #include "dosator/version.hpp"
@@ -21,8 +22,7 @@ DoseConfig load_dose_config(const std::filesystem::path& file, const std::vector
   DoseConfig c;
   c.source = file.string();
   c.toml_text = configuration_text(file, overrides);
-  c.model = r.choice("model", to_string(c.model), {"hertz", "luding"}) == "hertz" ? ContactModelKind::hertz
-                                                                                  : ContactModelKind::luding;
+  c.model = read_contact_model(r, c.model);
   read_material_tables(r, c.model, c.material, "");
   c.floor_material = c.material;
   read_material_tables(r, c.model, c.floor_material, "floor.");

@@ -1,7 +1,8 @@
 // Closed-form reference results for single contacts (independent of the engine's kernels).
 // Every function names its source: thesis equation, NOTES.md item or paper. SI units throughout.
 #pragma once
-#include "dosator/contact/parameters.hpp"
+#include "dosator/contact/hertz.hpp"
+#include "dosator/contact/luding.hpp"
 
 namespace dosator::analytic {
 

@@ -1,13 +1,30 @@
 // Hertz normal sub-model (thesis Eq. 7-15 with the damping of NOTES item 1, the LIGGGHTS form the thesis ran).
 #pragma once
 #include "dosator/contact/kinematics.hpp"
+#include "dosator/contact/law_traits.hpp"
 #include "dosator/contact/tangential.hpp"
-#include "dosator/contact/parameters.hpp"
 
+#include <array>
 #include <cmath>
 #include <numbers>
+#include <string_view>
 
 namespace dosator {
+
+// Reference gravitational acceleration for the Bond-number cohesion of Eq. 15 (m/s^2). It is a material
+// constant here, deliberately independent of the simulation's gravity setting, so that switching gravity
+// off in a single-contact test does not switch cohesion off.
+inline constexpr double bond_reference_gravity = 9.81;
+
+// Hertz model, thesis Section 2.2 (Table 2 gives the calibrated values).
+struct HertzParameters {
+  double youngs_modulus = 25e6; // Y [Pa]
+  double poisson_ratio = 0.3;   // nu [-]
+  double restitution = 0.45;    // e [-], 1 = no damping
+  double friction = 0.5;        // mu [-], Coulomb coefficient (static = dynamic)
+  // Bo [-], constant cohesion F0 = -Bo rho g 4/3 pi R_eff^3 (Eq. 15, NOTES item 2)
+  double bond_number = 400.0;
+};
 
 // Constants of one material pair, computed once (mixing of Eq. 9-10).
 struct HertzPairParameters {
@@ -17,6 +34,7 @@ struct HertzPairParameters {
   double tangential_damping_ratio = 0; // gamma_t / gamma_n = sqrt(S_t / S_n) = sqrt(4 G_eff / Y_eff)
   double friction = 0;
   double cohesion_coefficient = 0; // F_0 = -cohesion_coefficient R_eff^3 [N/m^3] = Bo rho g 4/3 pi (Eq. 15)
+  friend bool operator==(const HertzPairParameters&, const HertzPairParameters&) = default;
 };
 
 // Mixed constants. Y_eff and G_eff combine both materials (Eq. 9-10). The scalar coefficients (e, mu, Bo)
@@ -53,6 +71,52 @@ struct HertzNormal {
     tangential.coulomb_force = std::fabs(repulsive);
     tangential.variant = SlipVariant::liggghts;
     return repulsive + f0;
+  }
+};
+
+// The Hertz law's traits (law_traits.hpp), registered in laws.hpp.
+struct HertzModel {
+  static constexpr std::string_view name = "hertz";
+  using Parameters = HertzParameters;
+  using Normal = HertzNormal;
+  using PairParameters = HertzPairParameters;
+  struct Slot {
+    HertzParameters hertz; // material.hertz, the [hertz] table
+  };
+  static constexpr auto slot = &Slot::hertz;
+
+  using N = NumberParameter<HertzParameters>;
+  static constexpr auto numbers = std::to_array<N>({
+      {"youngs_modulus", "Pa", &HertzParameters::youngs_modulus, Range::positive()},
+      // nu < 0.5 keeps Y_eff finite (Eq. 9); nu > -1 keeps G_eff positive (Eq. 10).
+      {"poisson_ratio", "-", &HertzParameters::poisson_ratio, Range::open(-1.0, 0.5)},
+      {"restitution", "-", &HertzParameters::restitution, Range::open_closed(0.0, 1.0)},
+      {"friction", "-", &HertzParameters::friction, Range::non_negative()},
+      {"bond_number", "-", &HertzParameters::bond_number, Range::non_negative()},
+  });
+  static constexpr std::array<ChoiceParameter<HertzParameters>, 0> choices{};
+
+  static PairParameters mix(const Parameters& a, const Parameters& b, bool partner_is_wall, double density) {
+    return mix_hertz(a, b, partner_is_wall, density);
+  }
+
+  static CollisionTimes collision_times(const Parameters& p, const LightestPair& pair) {
+    CollisionTimes t;
+    const double nu = p.poisson_ratio, y = p.youngs_modulus;
+    const double shear = y / (2.0 * (1.0 + nu));
+    // Rayleigh time of the smallest particle (e.g. Li, Xu & Thornton 2005):
+    // pi R sqrt(rho/G) / (0.1631 nu + 0.8766).
+    t.rayleigh = std::numbers::pi * pair.radius * std::sqrt(pair.density / shear) / (0.1631 * nu + 0.8766);
+    if (pair.speed > 0.0) {
+      // Hertz impact of two smallest particles: t_c = 2.94328 delta_max / v,
+      // delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5) (Johnson 1985; NOTES.md).
+      const double y_eff = 1.0 / (2.0 * (1.0 - nu * nu) / y);
+      const double v = pair.speed;
+      const double delta_max = std::pow(
+          15.0 * pair.effective_mass * v * v / (16.0 * y_eff * std::sqrt(pair.effective_radius)), 0.4);
+      t.collision = 2.94328 * delta_max / v;
+    }
+    return t;
   }
 };
 

@@ -2,15 +2,33 @@
 // NOTES items 3-4, which the thesis ran; Eq. 19 as printed is wrong beyond the plastic flow limit).
 #pragma once
 #include "dosator/contact/kinematics.hpp"
+#include "dosator/contact/law_traits.hpp"
 #include "dosator/contact/tangential.hpp"
-#include "dosator/contact/parameters.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string_view>
 
 namespace dosator {
+
+// Luding model, thesis Section 2.3 (Table 3 gives the calibrated values). Absolute values, SI: unlike
+// LIGGGHTS, k2max and kc are stiffnesses, not ratios to k1, and mu_d is a coefficient, not mu_d/mu_s.
+struct LudingParameters {
+  double k1 = 100.0;    // loading stiffness [N/m]
+  double k2max = 800.0; // maximum un/reloading stiffness [N/m]
+  double kc = 33.0;     // cohesive (adhesion) stiffness [N/m]
+  double phi_f = 0.05;  // plasticity depth [-], delta_0 = phi_f 2 R_eff (Eq. 16)
+  double f0 = -1e-5;    // constant pull-off force [N], <= 0 (attractive)
+  double restitution = 0.8;
+  double mu_s = 0.8;    // static friction coefficient [-]
+  double mu_d = 0.3;    // dynamic friction coefficient [-], <= mu_s
+  double f_k = 0.8;     // k_t / k1 [-] (Eq. 22)
+  double f_gamma = 0.2; // gamma_t / gamma_n [-] (Eq. 23)
+  SlipVariant slip_variant = SlipVariant::liggghts;
+};
 
 struct LudingPairParameters {
   double k1 = 0, k2max = 0, kc = 0; // [N/m]
@@ -22,6 +40,7 @@ struct LudingPairParameters {
   double tangential_stiffness = 0; // k_t = f_k k1 (Eq. 22) [N/m]
   double f_gamma = 0;              // gamma_t = f_gamma gamma_n (Eq. 23)
   SlipVariant slip_variant = SlipVariant::liggghts;
+  friend bool operator==(const LudingPairParameters&, const LudingPairParameters&) = default;
 };
 
 // Wall partners carry their own table (used as is); two particles of different materials get the
@@ -73,6 +92,49 @@ struct LudingNormal {
     tangential.coulomb_force = std::fabs(fn + p.kc * delta - p.f0); // Eq. 21
     tangential.variant = p.slip_variant;
     return fn;
+  }
+};
+
+// The Luding law's traits (law_traits.hpp), registered in laws.hpp.
+struct LudingModel {
+  static constexpr std::string_view name = "luding";
+  using Parameters = LudingParameters;
+  using Normal = LudingNormal;
+  using PairParameters = LudingPairParameters;
+  struct Slot {
+    LudingParameters luding; // material.luding, the [luding] table
+  };
+  static constexpr auto slot = &Slot::luding;
+
+  using N = NumberParameter<LudingParameters>;
+  static constexpr auto numbers = std::to_array<N>({
+      {"k1", "N/m", &LudingParameters::k1, Range::positive()},
+      {"k2max", "N/m", &LudingParameters::k2max, Range::at_least("k1", "(0 < k1 <= k2max)")},
+      {"kc", "N/m", &LudingParameters::kc, Range::non_negative()},
+      {"phi_f", "-", &LudingParameters::phi_f, Range::closed(0.0, 1.0)},
+      {"f0", "N", &LudingParameters::f0, Range::at_most(0.0, "(a pull-off force is attractive)")},
+      {"restitution", "-", &LudingParameters::restitution, Range::open_closed(0.0, 1.0)},
+      {"mu_s", "-", &LudingParameters::mu_s, Range::non_negative()},
+      {"mu_d", "-", &LudingParameters::mu_d, Range::closed(0.0, "mu_s")},
+      {"f_k", "-", &LudingParameters::f_k, Range::positive()},
+      {"f_gamma", "-", &LudingParameters::f_gamma, Range::non_negative()},
+  });
+  static constexpr std::array<ChoiceParameter<LudingParameters>, 1> choices{{
+      {"slip_variant", slip_variant_names,
+       [](const LudingParameters& p) { return static_cast<std::size_t>(p.slip_variant); },
+       [](LudingParameters& p, std::size_t k) { p.slip_variant = static_cast<SlipVariant>(k); }},
+  }};
+
+  static PairParameters mix(const Parameters& a, const Parameters& b, bool partner_is_wall,
+                            double /*density*/) {
+    return mix_luding(a, b, partner_is_wall);
+  }
+
+  static CollisionTimes collision_times(const Parameters& p, const LightestPair& pair) {
+    CollisionTimes t;
+    // Undamped half period on the stiffest branch (k2max): pi sqrt(m_eff / k2max).
+    t.collision = std::numbers::pi * std::sqrt(pair.effective_mass / p.k2max);
+    return t;
   }
 };
 

@@ -2,9 +2,8 @@
 // Process code (bed, dosator, measurements) lives outside and drives this class.
 #pragma once
 #include "dosator/core/box.hpp"
-#include "dosator/contact/contact_law.hpp"
+#include "dosator/contact/laws.hpp"
 #include "dosator/core/neighbour_list.hpp"
-#include "dosator/contact/parameters.hpp"
 #include "dosator/core/particles.hpp"
 #include "dosator/core/walls.hpp"
 
@@ -13,9 +12,9 @@
 
 namespace dosator {
 
-struct Material {
-  HertzParameters hertz;
-  LudingParameters luding;
+// A material: its parameters for every registered law (material.hertz, material.luding, ...; only the
+// run's law is used) and its density.
+struct Material : LawTables {
   double density = 1539.0; // [kg/m^3] Lactohale 100 (thesis 3.2.3)
 };
 
@@ -116,8 +115,14 @@ private:
   std::vector<Vec3> slot_force_; // [wall slot]
   std::vector<Vec3> block_force_; // scratch of wall_forces, kept to avoid an allocation per step
   void remove_particles(const std::vector<std::uint8_t>& keep);
-  std::vector<HertzPairParameters> hertz_pairs_, hertz_walls_;   // [m_i * M + m_j]
-  std::vector<LudingPairParameters> luding_pairs_, luding_walls_;
+  // Mixed constants of every material pair for law Model ([m_i * M + m_j]; walls: m_j = the wall's).
+  template <class Model>
+  struct PairTable {
+    std::vector<typename Model::PairParameters> particles, walls;
+  };
+  ContactLaws::map<PairTable> pair_tables_; // only the run's law's table is filled (prepare())
+  void validate_materials() const;
+  void mix_pair_tables();
   std::vector<std::uint32_t> new_to_old_;
   bool prepared_ = false;
   double time_ = 0.0;

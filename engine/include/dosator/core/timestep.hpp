@@ -1,26 +1,56 @@
-// Time-step safety: collision time of the stiffest, lightest pair and the Rayleigh time.
+// Time-step safety: the collision time and, where the law has one, the Rayleigh time of the lightest pair.
 #pragma once
-#include "dosator/contact/parameters.hpp"
+#include "dosator/contact/laws.hpp"
 
+#include <algorithm>
+#include <numbers>
 #include <string>
 
 namespace dosator {
 
 struct TimeStepReport {
-  double collision_time = 0;  // [s] stiffest, lightest pair (Luding: k2max; Hertz: at the characteristic speed)
-  double rayleigh_time = 0;   // [s] Hertz only (0 for Luding)
+  // [s] two of the lightest particles of the particle material (Luding: on the k2max branch; Hertz: at
+  // the characteristic speed, 0 when it is <= 0). See each law's collision_times.
+  double collision_time = 0;
+  double rayleigh_time = 0; // [s] of the smallest particle; 0 when the law has none (Luding)
   double dt = 0;
-  double limiting_fraction = 0; // dt over the binding limit time (collision or Rayleigh)
+  // dt over the largest safe step of the binding limit, i.e. the larger of dt / (0.1 collision_time)
+  // and dt / (0.2 rayleigh_time); above 1 the step is unsafe.
+  double limiting_fraction = 0;
   std::string describe() const;
 };
 
-// Safe limits: dt <= collision_time / 10 (Luding, Hertz) and dt <= 0.2 rayleigh_time (Hertz).
+// Safe limits: dt <= collision_time / 10 and dt <= 0.2 rayleigh_time (where the law has them).
 inline constexpr double max_collision_fraction = 0.1;
 inline constexpr double max_rayleigh_fraction = 0.2;
 
-// r_min: the smallest radius; density: particle density; characteristic_speed: the largest expected
-// impact speed (Hertz collision time depends on it; <= 0 uses the Rayleigh time only).
-// wall_present: a wall contact (R_eff = R, m_eff = m) is also considered.
+// The report of law Model for particles of material `p`: r_min the smallest radius, density the particle
+// density, characteristic_speed the largest expected impact speed (<= 0: unknown).
+template <class Model>
+TimeStepReport law_time_step_report(const typename Model::Parameters& p, double r_min, double density,
+                                    double characteristic_speed, double dt) {
+  TimeStepReport r;
+  r.dt = dt;
+  const double m_min = density * (4.0 / 3.0) * std::numbers::pi * r_min * r_min * r_min;
+  LightestPair pair;
+  pair.radius = r_min;
+  pair.density = density;
+  pair.effective_radius = 0.5 * r_min;
+  pair.effective_mass = 0.5 * m_min; // two of the lightest particles: lighter than a particle on a wall
+  pair.speed = characteristic_speed;
+  const CollisionTimes t = Model::collision_times(p, pair);
+  r.collision_time = t.collision;
+  r.rayleigh_time = t.rayleigh;
+  if (t.rayleigh > 0.0) r.limiting_fraction = dt / t.rayleigh / max_rayleigh_fraction;
+  if (t.collision > 0.0)
+    r.limiting_fraction = std::max(r.limiting_fraction, dt / t.collision / max_collision_fraction);
+  return r;
+}
+
+// The report of the run's law for the particle material.
+TimeStepReport time_step_report(ContactModelKind model, const LawTables& particles, double r_min,
+                                double density, double characteristic_speed, double dt);
+// Transition: the form the bed, dose and step code call until they pass their Material (remove then).
 TimeStepReport time_step_report(ContactModelKind model, const HertzParameters& hertz,
                                 const LudingParameters& luding, double r_min, double density,
                                 double characteristic_speed, double dt);

@@ -1,7 +1,7 @@
 // A single-contact case: one moving sphere above a wall (z = 0) or above a partner sphere centred at the
 // origin. Input of `dosator contact CASE.toml` (see docs/contact-runner.md) and of the analytic references.
 #pragma once
-#include "dosator/contact/parameters.hpp"
+#include "dosator/contact/laws.hpp"
 
 #include <filesystem>
 #include <string>
@@ -11,7 +11,8 @@ namespace dosator {
 
 enum class PartnerKind { wall, particle };
 
-struct ContactCase {
+// The parameters of every law (case.hertz, case.luding, ...): only `model`'s table is read and used.
+struct ContactCase : LawTables {
   ContactModelKind model = ContactModelKind::hertz;
   PartnerKind partner = PartnerKind::wall;
   bool partner_fixed = true;    // partner particle held in space; its mass still enters m_eff (Eq. 8)
@@ -26,8 +27,6 @@ struct ContactCase {
   double dt = 1e-8;             // [s]
   double duration = 1e-5;       // [s]
   long output_every = 1;        // steps between trace rows
-  HertzParameters hertz;
-  LudingParameters luding;
 };
 
 // Parse and validate a case file; `overrides` are "key=value" strings applied on top (dotted keys for
