@@ -25,8 +25,7 @@ struct StepArguments {
 
 int run_step(const StepArguments& a) {
   const std::string& model = a.model;
-  StepConfig c =
-      load_step_config(model == "hertz" ? ContactModelKind::hertz : ContactModelKind::luding, a.sets);
+  StepConfig c = load_step_config(parse_contact_model(model, "step --model"), a.sets);
   c.steps = a.steps;
   c.dt = a.dt;
   c.threads = a.threads;
@@ -56,7 +55,7 @@ Subcommand add_step(CLI::App& app) {
   step->add_option("BED", a->bed, "bed file (HDF5)")->required();
   step->add_option("--model", a->model, "contact model; the thesis parameters (Table 2 / Table 3) by default")
       ->required()
-      ->check(CLI::IsMember({"luding", "hertz"}));
+      ->check(CLI::IsMember(contact_model_names()));
   step->add_option("--steps", a->steps, "steps to run")->required()->check(CLI::NonNegativeNumber);
   step->add_option("--dt", a->dt, "time step [s] (default 1e-7)");
   step->add_option("--threads", a->threads, "OpenMP threads (results do not depend on it)");

@@ -1,6 +1,7 @@
 // The suite manifest (validation/runs/<suite>/suite.toml) and the selection of runs.
 #include "dosator/validation/suite.hpp"
 
+#include "dosator/contact/laws.hpp"
 #include "dosator/error.hpp"
 #include "text.hpp"
 
@@ -135,8 +136,8 @@ RunEntry read_run(const toml::table& t, const fs::path& dir, const std::string& 
   if (row != std::floor(row) || row < 1) throw InputError(at + ": table4_run must be a run number >= 1");
   e.table4_run = static_cast<int>(row);
   e.model = rr.string("model", true);
-  if (e.model != "luding" && e.model != "hertz")
-    throw InputError(at + ": model must be \"luding\" or \"hertz\"");
+  if (!ContactLaws::find(e.model))
+    throw InputError(at + ": model must be one of " + ContactLaws::quoted_names());
   e.bed = rr.string("bed", true);
   e.config = (dir / rr.string("config", true)).lexically_normal();
   e.estimated_particles = rr.number("estimated_particles", false, 0);
@@ -214,8 +215,8 @@ std::vector<int> parse_run_list(const std::string& text) {
 
 std::vector<RunEntry> select_runs(const Suite& suite, const std::vector<int>& runs,
                                   const std::string& model) {
-  if (!model.empty() && model != "all" && model != "luding" && model != "hertz")
-    throw InputError("--model " + model + ": must be luding, hertz or all");
+  if (!model.empty() && model != "all" && !ContactLaws::find(model))
+    throw InputError("--model " + model + ": must be one of " + ContactLaws::quoted_names() + " or all");
   for (int r : runs)
     if (std::none_of(suite.runs.begin(), suite.runs.end(),
                      [&](const RunEntry& e) { return e.table4_run == r; }))

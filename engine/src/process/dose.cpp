@@ -1,15 +1,16 @@
 #include "dosator/process/dose.hpp"
 
-#include "dosator/io/config.hpp"
-#include "dosator/io/state_file.hpp"
-#include "dosator/error.hpp"
 #include "dosator/core/timestep.hpp"
-#include "dosator/version.hpp"
+#include "dosator/error.hpp"
+#include "dosator/io/config.hpp"
+#include "dosator/io/law_config.hpp"
+#include "dosator/io/state_file.hpp"
 #include "dosator/process/bed_file.hpp"
 #include "dosator/process/bed_simulation.hpp"
 #include "dosator/process/dose_checkpoint.hpp"
 #include "dosator/process/dose_snapshots.hpp"
 #include "dosator/process/trace_recorder.hpp"
+#include "dosator/version.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -27,8 +28,7 @@ DoseConfig load_dose_config(const std::filesystem::path& file, const std::vector
   DoseConfig c;
   c.source = file.string();
   c.toml_text = configuration_text(file, overrides);
-  c.model = r.choice("model", to_string(c.model), {"hertz", "luding"}) == "hertz" ? ContactModelKind::hertz
-                                                                                  : ContactModelKind::luding;
+  c.model = read_contact_model(r, c.model);
   read_material_tables(r, c.model, c.material, "");
   c.floor_material = c.material;
   read_material_tables(r, c.model, c.floor_material, "floor.");
@@ -136,8 +136,7 @@ Simulation dose_simulation(const DoseConfig& c, const BedFile& bed, const TubeGe
   Material particles = c.material;
   particles.density = bed.density;
   const double speed = std::max(motion.v_hat, motion.speed) + 0.5; // tube speed plus settling-scale motion
-  const TimeStepReport ts =
-      time_step_report(c.model, particles.hertz, particles.luding, r_min, bed.density, speed, c.dt);
+  const TimeStepReport ts = time_step_report(c.model, particles, r_min, bed.density, speed, c.dt);
   check_time_step(ts, c.force_dt, c.source);
 
   SimulationSettings settings;

@@ -3,6 +3,7 @@
 #include "dosator/core/timestep.hpp"
 #include "dosator/error.hpp"
 #include "dosator/io/config.hpp"
+#include "dosator/io/law_config.hpp"
 #include "dosator/io/state_file.hpp"
 #include "dosator/process/bed.hpp"
 #include "dosator/process/bed_file.hpp"
@@ -42,8 +43,8 @@ void check_step_time_step(const StepConfig& c, const Material& particles, const 
     r_min = std::min(r_min, p.radius[i]);
     v_max = std::max(v_max, std::sqrt(dot(p.velocity[i], p.velocity[i])));
   }
-  const TimeStepReport ts = time_step_report(c.model, particles.hertz, particles.luding, r_min,
-                                             particles.density, std::max(0.5, v_max), c.dt);
+  const TimeStepReport ts =
+      time_step_report(c.model, particles, r_min, particles.density, std::max(0.5, v_max), c.dt);
   check_time_step(ts, c.force_dt, "step");
 }
 

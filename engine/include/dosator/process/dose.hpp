@@ -67,11 +67,4 @@ struct DoseOutcome {
 DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed, const std::filesystem::path& out,
                      const DoseOptions& options);
 
-// Reads one material table set ([hertz] or [luding], and an optional [<wall_table>.hertz|luding] override
-// for a wall) — shared by the bed and dose readers.
-class ConfigReader;
-void read_model_and_materials(ConfigReader& r, ContactModelKind& model, Material& particles, Material& wall,
-                              const std::string& wall_table);
-void read_material_tables(ConfigReader& r, ContactModelKind model, Material& m, const std::string& prefix);
-
 } // namespace dosator
