@@ -2,8 +2,8 @@
 // deterministic force loop relies on, validity between rebuilds, and contact history carried over a
 // rebuild that reverses the pair's orientation.
 #include "dosator/core/neighbour_list.hpp"
-#include "dosator/process/packing.hpp"
 #include "dosator/core/simulation.hpp"
+#include "dosator/process/packing.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -23,7 +23,8 @@ using PairSet = std::set<std::pair<std::uint64_t, std::uint64_t>>;
 double draw_radius(Random& rng) {
   const SizeDistribution psd = thesis_size_distribution();
   double total = 0.0;
-  for (double f : psd.number_fractions) total += f;
+  for (double f : psd.number_fractions)
+    total += f;
   double u = rng.uniform() * total;
   for (std::size_t k = 0; k < psd.diameters.size(); ++k) {
     if (u < psd.number_fractions[k]) return 0.5 * psd.diameters[k];
@@ -77,7 +78,8 @@ void check_slab_invariant(const NeighbourList& list, const Box& box, std::size_t
   ASSERT_EQ(list.slab_start.back(), n);
   std::vector<std::size_t> slab_of(n);
   for (std::size_t s = 0; s < slabs; ++s)
-    for (std::uint32_t i = list.slab_start[s]; i < list.slab_start[s + 1]; ++i) slab_of[i] = s;
+    for (std::uint32_t i = list.slab_start[s]; i < list.slab_start[s + 1]; ++i)
+      slab_of[i] = s;
   const bool ring = box.periodic[0] && slabs > 1;
   if (ring) {
     EXPECT_TRUE(slabs % 2 == 0 && slabs >= 4) << slabs << " slabs on a periodic ring";
@@ -157,8 +159,10 @@ TEST(NeighbourList, EqualsBruteForceInOpenAndFullyPeriodicBoxes) {
         // new_to_old is a permutation that maps the sorted particles to their former indices (ids here)
         std::vector<std::uint32_t> sorted = new_to_old;
         std::sort(sorted.begin(), sorted.end());
-        for (std::size_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], k);
-        for (std::size_t k = 0; k < p.size(); ++k) ASSERT_EQ(p.id[k], new_to_old[k]);
+        for (std::size_t k = 0; k < sorted.size(); ++k)
+          ASSERT_EQ(sorted[k], k);
+        for (std::size_t k = 0; k < p.size(); ++k)
+          ASSERT_EQ(p.id[k], new_to_old[k]);
       }
 }
 
@@ -201,10 +205,10 @@ TEST(NeighbourList, CoversAllContactsBetweenRebuilds) {
 namespace {
 
 struct CarryRun {
-  std::vector<Vec3> spring_a;   // spring of A relative to B, per step
-  std::vector<bool> a_first;    // A sorted before B, per step
+  std::vector<Vec3> spring_a; // spring of A relative to B, per step
+  std::vector<bool> a_first;  // A sorted before B, per step
   long builds = 0;
-  Vec3 spring_b;                // final spring of B relative to A
+  Vec3 spring_b; // final spring of B relative to A
 };
 
 // Pair A-B in a settled Luding contact (delta = -f0/k1, F_n = 0), normal at 45 deg in the x-z plane,
@@ -249,19 +253,108 @@ CarryRun run_carry(double skin, int steps) {
 // flips), and it has the sign of A's relative tangential motion (+y).
 TEST(NeighbourList, HistorySurvivesRebuildWithOrientationFlip) {
   const int steps = 300;
-  const CarryRun rebuilt = run_carry(2e-5, steps);  // rebuilds every 1e-5 m = 100 steps
+  const CarryRun rebuilt = run_carry(2e-5, steps);   // rebuilds every 1e-5 m = 100 steps
   const CarryRun reference = run_carry(2e-4, steps); // no rebuild within 3e-5 m
   EXPECT_EQ(reference.builds, 1);
   EXPECT_GE(rebuilt.builds, 3);
   bool flipped = false;
-  for (int k = 1; k < steps; ++k) flipped = flipped || rebuilt.a_first[k] != rebuilt.a_first[k - 1];
+  for (int k = 1; k < steps; ++k)
+    flipped = flipped || rebuilt.a_first[k] != rebuilt.a_first[k - 1];
   EXPECT_TRUE(flipped) << "the test must exercise a rebuild that swaps the pair's order";
   for (int k = 0; k < steps; ++k)
-    for (int a = 0; a < 3; ++a) ASSERT_EQ(rebuilt.spring_a[k][a], reference.spring_a[k][a]) << "step " << k;
+    for (int a = 0; a < 3; ++a)
+      ASSERT_EQ(rebuilt.spring_a[k][a], reference.spring_a[k][a]) << "step " << k;
   // After 10 steps (11 increments, counting the one at prepare()) the spring is ~ 11 dt * 2 mm/s along +y
   // (the tangential oscillation, period ~210 steps, has bent it by ~1.5% only).
   EXPECT_GT(rebuilt.spring_a[9].y, 0.8 * 11 * 1e-7 * 2e-3);
   EXPECT_LT(rebuilt.spring_a[9].y, 1.25 * 11 * 1e-7 * 2e-3);
   const Vec3 last = rebuilt.spring_a.back();
-  for (int a = 0; a < 3; ++a) EXPECT_EQ(rebuilt.spring_b[a], -last[a]);
+  for (int a = 0; a < 3; ++a)
+    EXPECT_EQ(rebuilt.spring_b[a], -last[a]);
+}
+
+// Protects the default skin: a quarter of the smallest radius (a power-of-two factor: exact), 0 without
+// particles.
+TEST(NeighbourList, DefaultSkinIsAQuarterOfTheSmallestRadius) {
+  EXPECT_EQ(default_skin({1e-4, 5e-5, 8e-5}), 0.25 * 5e-5);
+  EXPECT_EQ(default_skin({}), 0.0);
+}
+
+// Protects the empty case: no particles give an empty list of one slab, even at zero skin in a periodic
+// box (where the cutoff, 2 R_max + skin, is zero), and the list counts as built.
+TEST(NeighbourList, NoParticlesGiveAnEmptyList) {
+  Box box;
+  box.lo = {0, 0, 0};
+  box.hi = {1e-3, 1e-3, 1e-3};
+  box.periodic = {true, true, true};
+  Particles p;
+  NeighbourList list;
+  std::vector<std::uint32_t> new_to_old{7};
+  rebuild_neighbour_list(p, box, 0.0, list, new_to_old);
+  EXPECT_EQ(list.pair_count(), 0u);
+  EXPECT_EQ(list.slab_count(), 1u);
+  EXPECT_EQ(list.row_start, std::vector<std::uint32_t>{0});
+  EXPECT_TRUE(new_to_old.empty());
+  EXPECT_EQ(list.builds, 1);
+  EXPECT_FALSE(list.needs_rebuild(p));
+}
+
+// Protects the history-flip: a pair is stored once, in its owner's row; asked from the other side, the
+// spring comes back negated and the rest unchanged; an unlisted pair has zero history. carry_history
+// moves each pair's history to a list over a reordered particle set, oriented as that list stores it.
+TEST(NeighbourList, PairHistoryFlipsTheSpringFromTheOtherSideAndCarriesOver) {
+  omp_set_num_threads(1);
+  Box box;
+  box.lo = {0, 0, 0};
+  box.hi = {1, 1, 1};
+  box.periodic = {false, false, false};
+  Particles p; // a chain 0 - 1 - 2 along x, 0 and 2 out of reach
+  for (int k = 0; k < 3; ++k)
+    p.add({1.9e-4 * k, 0, 0}, 1e-4, 1539.0);
+  NeighbourList list;
+  std::vector<std::uint32_t> new_to_old;
+  rebuild_neighbour_list(p, box, 0.0, list, new_to_old);
+  ASSERT_EQ(list.pair_count(), 2u);
+  for (std::uint32_t i = 0; i < 3;
+       ++i) // stored spring of the owner i relative to its partner: (id_i + 1) (1, 2, 3)
+    for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+      const double s = static_cast<double>(p.id[i] + 1);
+      list.history[e] = {Vec3{s, 2 * s, 3 * s}, 4 * s, 1};
+    }
+  auto index_of_id = [](const Particles& q, std::uint64_t id) {
+    return static_cast<std::uint32_t>(std::find(q.id.begin(), q.id.end(), id) - q.id.begin());
+  };
+  auto spring_seen_from = [&](const NeighbourList& l, const Particles& q, std::uint64_t a, std::uint64_t b) {
+    return l.pair_history(index_of_id(q, a), index_of_id(q, b));
+  };
+  // Which particle owns a pair depends on the sort; the spring seen from a is + or - owner's.
+  for (const auto& [a, b] : {std::pair<std::uint64_t, std::uint64_t>{0, 1}, {1, 2}}) {
+    const ContactHistory ab = spring_seen_from(list, p, a, b), ba = spring_seen_from(list, p, b, a);
+    EXPECT_EQ(ab.spring, -ba.spring);
+    EXPECT_EQ(ab.delta_max, ba.delta_max);
+    EXPECT_EQ(ab.sliding, 1);
+    EXPECT_EQ(std::abs(ab.spring.x), ab.delta_max / 4);
+  }
+  const ContactHistory none = spring_seen_from(list, p, 0, 2);
+  EXPECT_EQ(none.spring, Vec3{});
+  EXPECT_EQ(none.delta_max, 0.0);
+
+  // The same particles in reverse order, a fresh list (no history), then carried over.
+  Particles reversed = p;
+  std::vector<std::uint32_t> reverse{2, 1, 0};
+  reversed.permute(reverse);
+  NeighbourList fresh;
+  std::vector<std::uint32_t> sort_order;
+  rebuild_neighbour_list(reversed, box, 0.0, fresh, sort_order);
+  std::vector<std::uint32_t> previous_index(3);
+  for (std::size_t k = 0; k < 3; ++k)
+    previous_index[k] = reverse[sort_order[k]];
+  carry_history(list, previous_index, fresh);
+  for (const auto& [a, b] : {std::pair<std::uint64_t, std::uint64_t>{0, 1}, {1, 0}, {1, 2}, {2, 1}, {0, 2}}) {
+    const ContactHistory before = spring_seen_from(list, p, a, b),
+                         after = spring_seen_from(fresh, reversed, a, b);
+    EXPECT_EQ(after.spring, before.spring) << a << "-" << b;
+    EXPECT_EQ(after.delta_max, before.delta_max);
+    EXPECT_EQ(after.sliding, before.sliding);
+  }
 }

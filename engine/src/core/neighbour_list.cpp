@@ -1,9 +1,11 @@
 #include "dosator/core/neighbour_list.hpp"
 
+#include "dosator/core/cell_grid.hpp"
 #include "dosator/error.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace dosator {
@@ -21,209 +23,173 @@ bool NeighbourList::needs_rebuild(const Particles& p) const {
   return rebuild;
 }
 
-const ContactHistory* NeighbourList::find(std::uint32_t i, std::uint32_t j, bool& flipped) const {
-  if (row_start.size() < 2) return nullptr;
+ContactHistory NeighbourList::pair_history(std::uint32_t i, std::uint32_t j) const {
+  if (row_start.size() < 2) return {};
   for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k)
-    if (partner[k] == j) {
-      flipped = false;
-      return &history[k];
-    }
+    if (partner[k] == j) return history[k];
   for (std::uint32_t k = row_start[j]; k < row_start[j + 1]; ++k)
     if (partner[k] == i) {
-      flipped = true;
-      return &history[k];
+      ContactHistory flipped = history[k];
+      flipped.spring = -flipped.spring;
+      return flipped;
     }
-  return nullptr;
+  return {};
+}
+
+// Rebuilds then happen about every (r_min / 8) / (v_max dt) steps, e.g. every ~80 steps at 0.8 m/s,
+// dt = 1e-7 s, r_min = 50 um.
+double default_skin(const std::vector<double>& radius) {
+  double r_min = std::numeric_limits<double>::infinity();
+  for (double r : radius)
+    r_min = std::min(r_min, r);
+  return std::isfinite(r_min) ? 0.25 * r_min : 0.0;
 }
 
 namespace {
 
-CellGrid make_grid(const Particles& p, const Box& box, double cutoff) {
+// The list's cells, no smaller than the cutoff 2 R_max + skin, so that every pair within reach lies in the
+// same or adjacent cells. Periodic axes span the box and need >= 3 cells (the stencil then never visits a
+// cell twice); open axes span the particles' bounds.
+CellGrid list_grid(const Particles& p, const Box& box, double cutoff) {
   CellGrid g;
   for (int a = 0; a < 3; ++a) {
-    double lo, extent;
     if (box.periodic[a]) {
-      lo = box.lo[a];
-      extent = box.length(a);
-      const int n = static_cast<int>(std::floor(extent / cutoff));
-      if (n < 3) {
+      g.fit_axis(a, box.lo[a], box.length(a), cutoff, true);
+      if (g.cells(a) < 3) {
         std::ostringstream msg;
-        msg << "box: periodic axis " << "xyz"[a] << " has length " << extent << " m, shorter than 3 cutoffs ("
-            << 3 * cutoff << " m = 3 x (largest diameter + skin)); enlarge the box or make the axis non-periodic";
+        msg << "box: periodic axis "
+            << "xyz"[a] << " has length " << box.length(a) << " m, shorter than 3 cutoffs (" << 3 * cutoff
+            << " m = 3 x (largest diameter + skin)); enlarge the box or make the axis non-periodic";
         throw InputError(msg.str());
       }
-      g.cells[a] = n;
-    } else {
-      double mn = 0.0, mx = 0.0;
-      if (p.size() > 0) {
-        mn = mx = p.position[0][a];
-        for (const Vec3& x : p.position) {
-          mn = std::min(mn, x[a]);
-          mx = std::max(mx, x[a]);
-        }
-      }
-      lo = mn;
-      extent = mx - mn;
-      g.cells[a] = std::max(1, static_cast<int>(std::min(std::floor(extent / cutoff), 1.0e6)));
+      continue;
     }
-    g.origin[a] = lo;
-    g.cell_size[a] = g.cells[a] > 1 ? extent / g.cells[a] : std::max(extent, cutoff);
+    double lo = p.position[0][a], hi = lo;
+    for (const Vec3& x : p.position) {
+      lo = std::min(lo, x[a]);
+      hi = std::max(hi, x[a]);
+    }
+    g.fit_axis(a, lo, hi - lo, cutoff, false);
   }
   // Slabs along x, one cell column each. A periodic ring needs an even count >= 4 so that even and odd
   // slabs never share particles; an odd periodic count merges to one fewer (larger) cell columns.
-  if (box.periodic[0]) {
-    if (g.cells[0] % 2 == 1 && g.cells[0] >= 5) {
-      g.cells[0] -= 1;
-      g.cell_size[0] = box.length(0) / g.cells[0];
-    }
-    g.slab_count = g.cells[0] % 2 == 0 ? g.cells[0] : 1;
-  } else {
-    g.slab_count = g.cells[0];
-  }
+  if (box.periodic[0] && g.cells(0) % 2 == 1 && g.cells(0) >= 5) g.set_cell_count(0, g.cells(0) - 1);
   return g;
 }
 
-int cell_coordinate(double x, double origin, double size, int n, bool periodic) {
-  int c = static_cast<int>(std::floor((x - origin) / size));
-  if (periodic) {
-    c %= n;
-    if (c < 0) c += n;
-  } else {
-    c = std::clamp(c, 0, n - 1);
+// Slabs are the cell columns along x; one slab holds everything on a periodic ring that cannot split
+// into an even count (3 columns).
+int slab_count(const CellGrid& g) {
+  return !g.periodic(0) || g.cells(0) % 2 == 0 ? g.cells(0) : 1;
+}
+
+// Particles of slab s are [start[s], start[s+1]) of the cell-sorted order.
+std::vector<std::uint32_t> slab_ranges(const CellGrid& g, int slabs,
+                                       const std::vector<std::uint32_t>& cell_start) {
+  const std::size_t cells_per_column =
+      static_cast<std::size_t>(g.cells(1)) * static_cast<std::size_t>(g.cells(2));
+  std::vector<std::uint32_t> start(static_cast<std::size_t>(slabs) + 1, 0);
+  for (int s = 0; s <= slabs; ++s) {
+    const std::size_t column =
+        slabs == 1 ? (s == 0 ? 0 : static_cast<std::size_t>(g.cells(0))) : static_cast<std::size_t>(s);
+    start[static_cast<std::size_t>(s)] = cell_start[column * cells_per_column];
   }
-  return c;
+  return start;
+}
+
+// Partners of particle i in the half list, in list order. Ownership of a pair (whose row lists it):
+// within one slab the lower index; across slabs the particle of slab s owns its pairs with slab s+1
+// (cyclically on a periodic ring). With slabs = cell columns and particles sorted by cell (x slowest),
+// that means: skip column x-1, take all of column x+1, and in column x (or everywhere when there is one
+// slab) keep j > i, i.e. cells after i's own cell entirely, its own cell from i+1 on. The same pairs in
+// the same order as testing every candidate, at half the cost.
+struct HalfListSearch {
+  const Particles& p;
+  const CellGrid& grid;
+  const std::vector<std::uint32_t>& cell_start;
+  bool by_slab; // more than one slab: only the x-forward half of the stencil
+  Vec3 half, full;
+  double skin;
+
+  template <class Emit>
+  void partners(std::uint32_t i, Emit&& emit) const {
+    const Vec3& xi = p.position[i];
+    const CellGrid::Coordinates c = grid.coordinates(xi);
+    const std::size_t own_cell = grid.index(c);
+    auto scan = [&](std::size_t cell, const CellGrid::Coordinates& offset) {
+      std::uint32_t first = cell_start[cell];
+      if (offset[0] == 0 || !by_slab) {
+        if (cell < own_cell) return;
+        if (cell == own_cell) first = i + 1;
+      }
+      for (std::uint32_t j = first; j < cell_start[cell + 1]; ++j) {
+        const Vec3 d = minimum_image(xi - p.position[j], half, full);
+        const double reach = p.radius[i] + p.radius[j] + skin;
+        if (dot(d, d) < reach * reach) emit(j);
+      }
+    };
+    grid.for_each_neighbour_cell(c, scan, by_slab ? 0 : -1);
+  }
+};
+
+// Fills row_start and partner for the sorted particles (history zero): a counting pass, then a filling pass.
+void build_half_list(const HalfListSearch& search, std::size_t n, NeighbourList& list) {
+  list.row_start.assign(n + 1, 0);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t count = 0;
+    search.partners(static_cast<std::uint32_t>(i), [&](std::uint32_t) { ++count; });
+    list.row_start[i + 1] = count;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    list.row_start[i + 1] += list.row_start[i];
+  list.partner.resize(list.row_start[n]);
+  list.history.assign(list.row_start[n], ContactHistory{});
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t k = list.row_start[i];
+    search.partners(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { list.partner[k++] = j; });
+  }
 }
 
 } // namespace
 
+void carry_history(const NeighbourList& previous, const std::vector<std::uint32_t>& previous_index,
+                   NeighbourList& list) {
+  const std::size_t n = list.row_start.empty() ? 0 : list.row_start.size() - 1;
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e)
+      list.history[e] = previous.pair_history(previous_index[i], previous_index[list.partner[e]]);
+}
+
 void rebuild_neighbour_list(Particles& p, const Box& box, double skin, NeighbourList& list,
                             std::vector<std::uint32_t>& new_to_old) {
   const std::size_t n = p.size();
-  // Wrap periodic coordinates into the box (positions are continuous between builds).
-  for (int a = 0; a < 3; ++a) {
-    if (!box.periodic[a]) continue;
-    const double lo = box.lo[a], len = box.length(a);
-    for (Vec3& x : p.position) {
-      if (x[a] < lo || x[a] >= lo + len) {
-        x[a] -= len * std::floor((x[a] - lo) / len);
-        if (x[a] >= lo + len) x[a] = lo; // rounding at the upper face
-      }
-    }
-  }
-  double r_max = 0.0;
-  for (double r : p.radius) r_max = std::max(r_max, r);
-  const double cutoff = 2.0 * r_max + skin;
-  const CellGrid g = make_grid(p, box, cutoff);
-  const int nx = g.cells[0], ny = g.cells[1], nz = g.cells[2];
-  const std::size_t ncell = static_cast<std::size_t>(nx) * ny * nz;
-
-  // Counting sort by cell (x slowest); stable, so the order is a pure function of the state.
-  std::vector<std::uint32_t> cell_of(n);
-  std::vector<std::uint32_t> cell_start(ncell + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& x = p.position[i];
-    const int cx = cell_coordinate(x.x, g.origin.x, g.cell_size.x, nx, box.periodic[0]);
-    const int cy = cell_coordinate(x.y, g.origin.y, g.cell_size.y, ny, box.periodic[1]);
-    const int cz = cell_coordinate(x.z, g.origin.z, g.cell_size.z, nz, box.periodic[2]);
-    cell_of[i] = static_cast<std::uint32_t>((static_cast<std::size_t>(cx) * ny + cy) * nz + cz);
-    ++cell_start[cell_of[i] + 1];
-  }
-  for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
-  new_to_old.assign(n, 0);
-  {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) new_to_old[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
-  }
-  std::vector<std::uint32_t> old_to_new(n);
-  for (std::size_t k = 0; k < n; ++k) old_to_new[new_to_old[k]] = static_cast<std::uint32_t>(k);
-  p.permute(new_to_old);
-
-  // Slab of each (new) particle and slab ranges.
-  const int slabs = g.slab_count;
-  const std::size_t cells_per_column = static_cast<std::size_t>(ny) * nz;
   NeighbourList next;
-  next.slab_start.assign(slabs + 1, 0);
-  for (int s = 0; s <= slabs; ++s) {
-    const std::size_t column = slabs == 1 ? (s == 0 ? 0 : nx) : static_cast<std::size_t>(s);
-    next.slab_start[s] = cell_start[column * cells_per_column];
-  }
-  // Ownership of a pair (whose row lists it): within one slab the lower index; across slabs the particle of
-  // slab s owns its pairs with slab s+1 (cyclically on a periodic ring). With slabs = cell columns and
-  // particles sorted by cell (x slowest), that means: skip column x-1, take all of column x+1, and in
-  // column x (or everywhere when there is one slab) keep j > i, i.e. cells after i's own cell entirely,
-  // its own cell from i+1 on. The same pairs in the same order as testing every candidate, at half the cost.
-  const Vec3 half = box.half_length(), full = box.full_length();
-  // The 27-cell stencil; periodic neighbours wrap, open axes clip. n >= 3 on periodic axes, so the
-  // stencil never visits a cell twice.
-  auto visit = [&](std::uint32_t i, auto&& emit) {
-    const Vec3& xi = p.position[i];
-    const int cx = cell_coordinate(xi.x, g.origin.x, g.cell_size.x, nx, box.periodic[0]);
-    const int cy = cell_coordinate(xi.y, g.origin.y, g.cell_size.y, ny, box.periodic[1]);
-    const int cz = cell_coordinate(xi.z, g.origin.z, g.cell_size.z, nz, box.periodic[2]);
-    const std::size_t own_cell = (static_cast<std::size_t>(cx) * ny + cy) * nz + cz;
-    for (int dx = slabs > 1 ? 0 : -1; dx <= 1; ++dx) {
-      const bool by_index = dx == 0 || slabs == 1;
-      int x = cx + dx;
-      if (x < 0 || x >= nx) {
-        if (!box.periodic[0]) continue;
-        x = (x + nx) % nx;
-      }
-      for (int dy = -1; dy <= 1; ++dy) {
-        int y = cy + dy;
-        if (y < 0 || y >= ny) {
-          if (!box.periodic[1]) continue;
-          y = (y + ny) % ny;
-        }
-        for (int dz = -1; dz <= 1; ++dz) {
-          int z = cz + dz;
-          if (z < 0 || z >= nz) {
-            if (!box.periodic[2]) continue;
-            z = (z + nz) % nz;
-          }
-          const std::size_t cell = (static_cast<std::size_t>(x) * ny + y) * nz + z;
-          std::uint32_t first = cell_start[cell];
-          if (by_index) {
-            if (cell < own_cell) continue;
-            if (cell == own_cell) first = i + 1;
-          }
-          for (std::uint32_t j = first; j < cell_start[cell + 1]; ++j) {
-            const Vec3 d = minimum_image(xi - p.position[j], half, full);
-            const double reach = p.radius[i] + p.radius[j] + skin;
-            if (dot(d, d) < reach * reach) emit(j);
-          }
-        }
-      }
-    }
-  };
-
-  next.row_start.assign(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t count = 0;
-    visit(static_cast<std::uint32_t>(i), [&](std::uint32_t) { ++count; });
-    next.row_start[i + 1] = count;
-  }
-  for (std::size_t i = 0; i < n; ++i) next.row_start[i + 1] += next.row_start[i];
-  next.partner.resize(next.row_start[n]);
-  next.history.assign(next.row_start[n], ContactHistory{});
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = next.row_start[i];
-    visit(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { next.partner[k++] = j; });
-    // Carry history over from the previous list (old indices via the permutation).
-    const bool had_list = list.row_start.size() == n + 1;
-    if (!had_list) continue;
-    for (std::uint32_t e = next.row_start[i]; e < next.row_start[i + 1]; ++e) {
-      bool flipped = false;
-      const ContactHistory* h = list.find(new_to_old[i], new_to_old[next.partner[e]], flipped);
-      if (h == nullptr) continue;
-      next.history[e] = *h;
-      if (flipped) next.history[e].spring = -h->spring;
-    }
-  }
-  next.position_at_build = p.position;
   next.skin = skin;
   next.builds = list.builds + 1;
+  if (n == 0) { // nothing to sort: one empty slab
+    next.row_start = {0};
+    next.slab_start = {0, 0};
+    new_to_old.clear();
+    list = std::move(next);
+    return;
+  }
+  double r_max = 0.0;
+  for (double r : p.radius)
+    r_max = std::max(r_max, r);
+  const CellGrid grid = list_grid(p, box, 2.0 * r_max + skin);
+  grid.wrap(p.position); // periodic coordinates are continuous between builds
+  // Spatial order, x slowest; the sort is stable, so the order is a pure function of the state.
+  CellBins bins = grid.bin(p.position);
+  p.permute(bins.order);
+  const int slabs = slab_count(grid);
+  next.slab_start = slab_ranges(grid, slabs, bins.cell_start);
+  build_half_list({p, grid, bins.cell_start, slabs > 1, box.half_length(), box.full_length(), skin}, n, next);
+  if (list.row_start.size() == n + 1) carry_history(list, bins.order, next);
+  next.position_at_build = p.position;
+  new_to_old = std::move(bins.order);
   list = std::move(next);
 }
 

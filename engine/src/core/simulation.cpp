@@ -35,13 +35,7 @@ const ContactHistory& Simulation::wall_history(std::size_t w, int slot, std::siz
 }
 
 ContactHistory Simulation::pair_history(std::size_t i, std::size_t j) const {
-  bool flipped = false;
-  const ContactHistory* h =
-      list_.find(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), flipped);
-  if (h == nullptr) return {};
-  ContactHistory out = *h;
-  if (flipped) out.spring = -out.spring;
-  return out;
+  return list_.pair_history(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
 }
 
 void Simulation::prepare() {
@@ -66,13 +60,7 @@ void Simulation::prepare() {
       luding_pairs_[a * m + b] = mix_luding(materials_[a].luding, materials_[b].luding, false);
       luding_walls_[a * m + b] = mix_luding(materials_[a].luding, materials_[b].luding, true);
     }
-  if (settings_.skin == 0.0) {
-    // Default skin: a quarter of the smallest radius. Rebuilds then happen about every
-    // (r_min / 8) / (v_max dt) steps, e.g. every ~80 steps at 0.8 m/s, dt = 1e-7 s, r_min = 50 um.
-    double r_min = std::numeric_limits<double>::infinity();
-    for (double r : particles_.radius) r_min = std::min(r_min, r);
-    settings_.skin = std::isfinite(r_min) ? 0.25 * r_min : 0.0;
-  }
+  if (settings_.skin == 0.0) settings_.skin = default_skin(particles_.radius);
   wall_slot_base_.clear();
   std::size_t slots = 0;
   for (const auto& w : walls_) {
@@ -340,15 +328,10 @@ void Simulation::remove_particles(const std::vector<std::uint8_t>& keep) {
   NeighbourList old = std::move(list_);
   list_ = NeighbourList{};
   rebuild();
-  for (std::uint32_t i = 0; i < particles_.size(); ++i)
-    for (std::uint32_t e = list_.row_start[i]; e < list_.row_start[i + 1]; ++e) {
-      const std::uint32_t a = kept[new_to_old_[i]], b = kept[new_to_old_[list_.partner[e]]];
-      bool flipped = false;
-      if (const ContactHistory* h = old.find(a, b, flipped)) {
-        list_.history[e] = *h;
-        if (flipped) list_.history[e].spring = -h->spring;
-      }
-    }
+  std::vector<std::uint32_t> old_index(particles_.size()); // new -> index before the removal
+  for (std::size_t k = 0; k < old_index.size(); ++k)
+    old_index[k] = kept[new_to_old_[k]];
+  carry_history(old, old_index, list_);
   compute_forces(0.0); // no spring increment: time does not advance here
 }
 

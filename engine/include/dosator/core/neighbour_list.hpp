@@ -5,11 +5,12 @@
 // count: slab s owns pairs whose particles lie in slabs s and s+1; even slabs run concurrently, then odd.
 // See ARCHITECTURE.md.
 #pragma once
-#include "dosator/core/box.hpp"
 #include "dosator/contact/kinematics.hpp"
+#include "dosator/core/box.hpp"
 #include "dosator/core/particles.hpp"
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace dosator {
@@ -31,16 +32,14 @@ struct NeighbourList {
   // True when some particle has moved more than half the skin since the last build (or none was built).
   bool needs_rebuild(const Particles& p) const;
 
-  // History of pair (i, j) as seen from i (spring of i relative to j), or nullptr if the pair is not listed.
-  // `flipped` is set when the stored orientation is (j, i), in which case the spring has the opposite sign.
-  const ContactHistory* find(std::uint32_t i, std::uint32_t j, bool& flipped) const;
+  // History of pair (i, j) as seen from i (spring of i relative to j); zero if the pair is not listed.
+  // The pair is stored once, in the row of whichever particle owns it: found in j's row, the stored
+  // spring is j's relative to i and is returned negated (the history-flip).
+  ContactHistory pair_history(std::uint32_t i, std::uint32_t j) const;
 };
 
-struct CellGrid {
-  std::array<int, 3> cells{1, 1, 1};
-  Vec3 origin, cell_size;
-  int slab_count = 1; // along x; 1 = everything in one slab (small or odd periodic grids)
-};
+// Default Verlet skin: a quarter of the smallest radius (0 without particles).
+double default_skin(const std::vector<double>& radius);
 
 // Sorts particles spatially (cell order, x slowest) and rebuilds `list` for the sorted order, carrying
 // the history of every pair still listed over from the previous list. `new_to_old` receives the
@@ -48,6 +47,11 @@ struct CellGrid {
 // Throws InputError if a periodic axis is shorter than 3 cutoffs (2 R_max + skin).
 void rebuild_neighbour_list(Particles& particles, const Box& box, double skin, NeighbourList& list,
                             std::vector<std::uint32_t>& new_to_old);
+
+// Sets the history of every pair of `list` to that of the same pair in `previous` (zero if not listed
+// there), oriented as in `list`. Particle k of `list` is particle previous_index[k] of `previous`.
+void carry_history(const NeighbourList& previous, const std::vector<std::uint32_t>& previous_index,
+                   NeighbourList& list);
 
 // Reference O(N^2) search used by the tests: all pairs with |x_i - x_j| < R_i + R_j + skin (minimum image).
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p, const Box& box,
