@@ -1,15 +1,16 @@
 #include "dosator/process/packing.hpp"
 
-#include "dosator/error.hpp"
-#include "dosator/core/neighbour_list.hpp"
 #include "dosator/contact/parameters.hpp"
+#include "dosator/core/cell_grid.hpp"
+#include "dosator/core/neighbour_list.hpp"
+#include "dosator/error.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <string>
 #include <numbers>
+#include <string>
 
 namespace dosator {
 
@@ -26,7 +27,9 @@ std::uint64_t Random::next() { // splitmix64 (Steele, Lea & Flood 2014): fixed o
   return z ^ (z >> 31);
 }
 
-double Random::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+double Random::uniform() {
+  return static_cast<double>(next() >> 11) * 0x1.0p-53;
+}
 
 namespace {
 
@@ -58,11 +61,12 @@ double sample_checked(const SizeDistribution& psd, double total, Random& rng) {
 
 double fraction_sum(const SizeDistribution& psd) {
   double s = 0.0;
-  for (double f : psd.number_fractions) s += f;
+  for (double f : psd.number_fractions)
+    s += f;
   return s;
 }
 
-// Candidate pairs of the relaxation: a Verlet list from a cell list with the 13-cell half stencil
+// Candidate pairs of the relaxation: a Verlet list from a cell list with the 13-cell forward half stencil
 // (periodic cubic box, >= 3 cells per axis, so no cell is visited twice). Particles are permuted into
 // cell order at each build (locality); the pair order is a pure function of the state.
 struct PairList {
@@ -70,43 +74,39 @@ struct PairList {
   std::vector<Vec3> position_at_build;
 };
 
+CellGrid packing_grid(const Box& box, double cutoff) {
+  CellGrid g;
+  for (int a = 0; a < 3; ++a) {
+    g.fit_axis(a, box.lo[a], box.length(a), cutoff, true);
+    if (g.cells(a) < 3)
+      throw InputError("packing: the periodic box (" + std::to_string(box.length(a)) +
+                       " m) is shorter than 3 cutoffs; use more particles");
+  }
+  return g;
+}
+
+// Pairs of the particles of one cell with those of its own cell after them and of the 13 cells at
+// offsets after (0, 0, 0) in lexicographic order, each within reach.
+template <class Test>
+void forward_pairs(const CellGrid& g, const CellBins& bins, const CellGrid::Coordinates& c, Test&& test) {
+  const std::size_t own = g.index(c);
+  for (std::uint32_t i = bins.cell_start[own]; i < bins.cell_start[own + 1]; ++i)
+    g.for_each_neighbour_cell(c, [&](std::size_t cell, const CellGrid::Coordinates& o) {
+      if (o[0] < 0 || (o[0] == 0 && (o[1] < 0 || (o[1] == 0 && o[2] < 0)))) return; // the backward half
+      const std::uint32_t first = cell == own ? i + 1 : bins.cell_start[cell];
+      for (std::uint32_t j = first; j < bins.cell_start[cell + 1]; ++j)
+        test(i, j);
+    });
+}
+
 void build_pairs(Particles& p, const Box& box, double skin, PairList& out) {
-  const std::size_t n = p.size();
-  const double length = box.length(0);
   double r_max = 0.0;
-  for (double r : p.radius) r_max = std::max(r_max, r);
-  const int nc = static_cast<int>(std::floor(length / (2.0 * r_max + skin)));
-  if (nc < 3)
-    throw InputError("packing: the periodic box (" + std::to_string(length) +
-                     " m) is shorter than 3 cutoffs; use more particles");
-  const double cell = length / nc;
-  auto coord = [&](double x) {
-    int c = static_cast<int>(std::floor(x / cell));
-    c %= nc;
-    return c < 0 ? c + nc : c;
-  };
-  // Wrap into the box, then counting sort by cell.
-  for (Vec3& x : p.position)
-    for (int a = 0; a < 3; ++a)
-      if (x[a] < 0.0 || x[a] >= length) {
-        x[a] -= length * std::floor(x[a] / length);
-        if (x[a] >= length) x[a] = 0.0;
-      }
-  const std::size_t ncell = static_cast<std::size_t>(nc) * nc * nc;
-  std::vector<std::uint32_t> cell_of(n), start(ncell + 1, 0);
-  auto cell_index = [&](int x, int y, int z) { return (static_cast<std::size_t>(x) * nc + y) * nc + z; };
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& x = p.position[i];
-    cell_of[i] = static_cast<std::uint32_t>(cell_index(coord(x.x), coord(x.y), coord(x.z)));
-    ++start[cell_of[i] + 1];
-  }
-  for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
-  std::vector<std::uint32_t> new_to_old(n);
-  {
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) new_to_old[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
-  }
-  p.permute(new_to_old);
+  for (double r : p.radius)
+    r_max = std::max(r_max, r);
+  const CellGrid g = packing_grid(box, 2.0 * r_max + skin);
+  g.wrap(p.position);
+  const CellBins bins = g.bin(p.position);
+  p.permute(bins.order);
 
   const Vec3 half = box.half_length(), full = box.full_length();
   out.pairs.clear();
@@ -115,22 +115,10 @@ void build_pairs(Particles& p, const Box& box, double skin, PairList& out) {
     const double reach = p.radius[i] + p.radius[j] + skin;
     if (dot(d, d) < reach * reach) out.pairs.emplace_back(i, j);
   };
-  static constexpr int forward[13][3] = {{0, 0, 1},  {0, 1, -1}, {0, 1, 0},  {0, 1, 1},  {1, -1, -1},
-                                         {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0},  {1, 0, 1},
-                                         {1, 1, -1}, {1, 1, 0},  {1, 1, 1}};
-  for (int cx = 0; cx < nc; ++cx)
-    for (int cy = 0; cy < nc; ++cy)
-      for (int cz = 0; cz < nc; ++cz) {
-        const std::size_t c = cell_index(cx, cy, cz);
-        for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
-          for (std::uint32_t j = i + 1; j < start[c + 1]; ++j) test(i, j);
-          for (const auto& o : forward) {
-            const std::size_t c2 =
-                cell_index((cx + o[0] + nc) % nc, (cy + o[1] + nc) % nc, (cz + o[2] + nc) % nc);
-            for (std::uint32_t j = start[c2]; j < start[c2 + 1]; ++j) test(i, j);
-          }
-        }
-      }
+  for (int cx = 0; cx < g.cells(0); ++cx)
+    for (int cy = 0; cy < g.cells(1); ++cy)
+      for (int cz = 0; cz < g.cells(2); ++cz)
+        forward_pairs(g, bins, {cx, cy, cz}, test);
   out.position_at_build = p.position;
 }
 
@@ -184,11 +172,11 @@ Particles dense_random_packing(std::size_t n, const SizeDistribution& psd, doubl
   require_range(solid_fraction, 0.0, false, 0.64, false, "packing", "solid_fraction");
   require_positive(density, "packing", "density");
   if (n == 0) throw InputError("packing: needs at least one particle");
-  constexpr double shrink = 1.0 - 5e-4;    // radii during the relaxation (see packing.hpp)
-  constexpr double relax = 0.5;            // fraction of each overlap removed per sweep
-  constexpr double tolerance = 1e-4;       // stop: mean overlap (shrunk radii) < tolerance * mean radius
+  constexpr double shrink = 1.0 - 5e-4; // radii during the relaxation (see packing.hpp)
+  constexpr double relax = 0.5;         // fraction of each overlap removed per sweep
+  constexpr double tolerance = 1e-4;    // stop: mean overlap (shrunk radii) < tolerance * mean radius
   constexpr int max_sweeps = 2000;
-  constexpr double momentum = 0.7;         // heavy-ball factor on the previous move (see below)
+  constexpr double momentum = 0.7; // heavy-ball factor on the previous move (see below)
 
   Random rng(seed);
   const double total = fraction_sum(psd);
@@ -210,7 +198,8 @@ Particles dense_random_packing(std::size_t n, const SizeDistribution& psd, doubl
   Particles p;
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 x;
-    for (int a = 0; a < 3; ++a) x[a] = length * rng.uniform();
+    for (int a = 0; a < 3; ++a)
+      x[a] = length * rng.uniform();
     p.add(x, radius[i], density);
   }
 
@@ -239,7 +228,8 @@ Particles dense_random_packing(std::size_t n, const SizeDistribution& psd, doubl
       p.position[i] += p.velocity[i];
     }
   }
-  for (Vec3& v : p.velocity) v = {};
+  for (Vec3& v : p.velocity)
+    v = {};
   // Final order: spatially sorted, positions wrapped into the box.
   {
     NeighbourList fresh;
@@ -274,7 +264,8 @@ PackingReport measure_packing(Particles p, const Box& box) {
     r_sum += rad;
   }
   double box_volume = 1.0;
-  for (int a = 0; a < 3; ++a) box_volume *= box.length(a);
+  for (int a = 0; a < 3; ++a)
+    box_volume *= box.length(a);
   r.box_length = box.length(0);
   r.solid_fraction = volume / box_volume;
   r.mean_radius = r_sum / static_cast<double>(p.size());
