@@ -2,6 +2,7 @@
 
 #include "dosator/process/dose.hpp"
 
+#include "dosator/core/cell_grid.hpp"
 #include "dosator/io/config.hpp"
 #include "dosator/error.hpp"
 #include "dosator/core/timestep.hpp"
@@ -155,128 +156,190 @@ std::string BedReport::describe() const {
   return s.str();
 }
 
-Simulation create_bed(const BedConfig& c, BedReport& report, const BedProgress& progress) {
-  const auto start = std::chrono::steady_clock::now();
-  const SizeDistribution& psd = c.size_distribution;
-  double d_min = psd.diameters[0], d_max = psd.diameters[0], mean_volume = 0, fsum = 0;
+namespace {
+
+// What the insertion needs from the size distribution: the extreme diameters and the mean particle
+// volume by number fraction.
+struct SizeSummary {
+  double d_min = 0, d_max = 0, mean_volume = 0;
+};
+
+SizeSummary summarise(const SizeDistribution& psd) {
+  SizeSummary s{psd.diameters[0], psd.diameters[0], 0.0};
+  double fsum = 0;
   for (std::size_t k = 0; k < psd.diameters.size(); ++k) {
-    d_min = std::min(d_min, psd.diameters[k]);
-    d_max = std::max(d_max, psd.diameters[k]);
+    s.d_min = std::min(s.d_min, psd.diameters[k]);
+    s.d_max = std::max(s.d_max, psd.diameters[k]);
     const double r = 0.5 * psd.diameters[k];
-    mean_volume += psd.number_fractions[k] * (4.0 / 3.0) * std::numbers::pi * r * r * r;
+    s.mean_volume += psd.number_fractions[k] * (4.0 / 3.0) * std::numbers::pi * r * r * r;
     fsum += psd.number_fractions[k];
   }
-  mean_volume /= fsum;
-  const double area = c.box_x * c.box_y;
-  // Expected settled solid fraction ~0.55 (NOTES "Scale of the real runs").
-  const long count = c.count > 0 ? c.count
-                                 : static_cast<long>(std::ceil(c.fill_factor * 0.55 * area * c.height / mean_volume));
+  s.mean_volume /= fsum;
+  return s;
+}
 
+// Particles to insert: bed.count, or enough to fill the bed height fill_factor times over at the
+// expected settled solid fraction ~0.55 (NOTES "Scale of the real runs").
+long particles_to_insert(const BedConfig& c, const SizeSummary& sizes) {
+  const double area = c.box_x * c.box_y;
+  return c.count > 0
+             ? c.count
+             : static_cast<long>(std::ceil(c.fill_factor * 0.55 * area * c.height / sizes.mean_volume));
+}
+
+// The settling simulation: gravity, the drag of terminal velocity v_set, the floor; the time step checked
+// against the smallest particle.
+Simulation settling_simulation(const BedConfig& c, const SizeSummary& sizes) {
   SimulationSettings settings;
   settings.dt = c.dt;
   settings.gravity = {0, 0, -9.81};
   settings.drag_rate = 9.81 / c.settling_velocity; // terminal velocity v_set under gravity
   settings.threads = c.threads;
-  const TimeStepReport ts = time_step_report(c.model, c.material.hertz, c.material.luding, 0.5 * d_min,
+  const TimeStepReport ts = time_step_report(c.model, c.material.hertz, c.material.luding, 0.5 * sizes.d_min,
                                              c.material.density, c.settling_velocity, c.dt);
   check_time_step(ts, c.force_dt, c.source);
-  Simulation sim = make_bed_simulation(c.model, c.material, c.floor_material, c.box_x, c.box_y, settings);
+  return make_bed_simulation(c.model, c.material, c.floor_material, c.box_x, c.box_y, settings);
+}
 
-  const double r_max = 0.5 * d_max;
-  // Random sequential insertion in [0, Lx) x [0, Ly) x [r_max, r_max + H], H from the insertion solid
-  // fraction. When a particle finds no free place in 2000 tries the region grows by 5 % upwards (random
-  // sequential addition jams near 0.38, earlier for the last, large particles). Overlap checks use a hash
-  // grid of cell size d_max, periodic in x and y.
-  double insert_height = static_cast<double>(count) * mean_volume / (area * c.insertion_solid_fraction);
-  const int gx = std::max(1, static_cast<int>(c.box_x / d_max)), gy = std::max(1, static_cast<int>(c.box_y / d_max));
-  const double cx = c.box_x / gx, cy = c.box_y / gy, cz = d_max;
-  const int gz = static_cast<int>(std::ceil(4.0 * insert_height / d_max)) + 1; // room to grow 4x
-  std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(gx) * gy * gz);
+// The particles placed so far and a cell grid of their centres for the overlap test: cells of at least
+// d_max (so an overlapping pair lies in adjacent cells), periodic in x and y, `layers` cells of d_max in
+// z from z = r_max.
+class PlacedParticles {
+public:
+  PlacedParticles(const BedConfig& c, double d_max, int layers) : box_x_(c.box_x), box_y_(c.box_y) {
+    grid_.fit_axis(0, 0.0, c.box_x, d_max, true);
+    grid_.fit_axis(1, 0.0, c.box_y, d_max, true);
+    grid_.set_axis(2, 0.5 * d_max, d_max, layers, false);
+    occupants_.resize(grid_.cell_count());
+  }
+  // Height above z = r_max that the grid covers with a layer to spare.
+  double height() const { return (grid_.cells(2) - 1) * grid_.cell_size(2); }
+
+  bool is_free(const Vec3& x, double r) const {
+    bool free = true;
+    grid_.for_each_neighbour_cell(grid_.coordinates_inside(x), [&](std::size_t cell, const auto&) {
+      for (std::size_t k = 0; k < occupants_[cell].size() && free; ++k) {
+        const std::uint32_t j = occupants_[cell][k];
+        Vec3 d = x - centres[j];
+        d.x -= box_x_ * std::round(d.x / box_x_);
+        d.y -= box_y_ * std::round(d.y / box_y_);
+        const double reach = r + radii[j];
+        if (dot(d, d) < reach * reach) free = false;
+      }
+    });
+    return free;
+  }
+  void add(const Vec3& x, double r) {
+    occupants_[grid_.index(grid_.coordinates_inside(x))].push_back(
+        static_cast<std::uint32_t>(centres.size()));
+    centres.push_back(x);
+    radii.push_back(r);
+  }
+
   std::vector<Vec3> centres;
   std::vector<double> radii;
+
+private:
+  double box_x_, box_y_;
+  CellGrid grid_;
+  std::vector<std::vector<std::uint32_t>> occupants_;
+};
+
+// Random sequential insertion in [0, Lx) x [0, Ly) x [r_max, r_max + H], H from the insertion solid
+// fraction. When a particle finds no free place in 2000 tries the region grows by 5 % upwards (random
+// sequential addition jams near 0.38, earlier for the last, large particles), up to 4 times H.
+PlacedParticles insert_particles(const BedConfig& c, long count, const SizeSummary& sizes) {
+  const double r_max = 0.5 * sizes.d_max;
+  double insert_height =
+      static_cast<double>(count) * sizes.mean_volume / (c.box_x * c.box_y * c.insertion_solid_fraction);
+  PlacedParticles placed(c, sizes.d_max, static_cast<int>(std::ceil(4.0 * insert_height / sizes.d_max)) + 1);
   Random rng(c.seed);
-  auto cell_index = [&](int ix, int iy, int iz) {
-    return (static_cast<std::size_t>((ix % gx + gx) % gx) * gy + static_cast<std::size_t>((iy % gy + gy) % gy)) * gz +
-           static_cast<std::size_t>(iz);
-  };
   for (long k = 0; k < count; ++k) {
-    const double r = 0.5 * sample_diameter(psd, rng);
-    bool placed = false;
-    for (int attempt = 0; !placed; ++attempt) {
+    const double r = 0.5 * sample_diameter(c.size_distribution, rng);
+    for (int attempt = 0;; ++attempt) {
       if (attempt > 0 && attempt % 2000 == 0) {
         insert_height *= 1.05;
-        if (insert_height > (gz - 1) * cz)
-          throw InputError(c.source + ": random insertion found no free place for particle " + std::to_string(k) +
+        if (insert_height > placed.height())
+          throw InputError(c.source + ": random insertion found no free place for particle " +
+                           std::to_string(k) +
                            " even in a 4 times taller region; lower bed.insertion_solid_fraction");
       }
       const Vec3 x{rng.uniform() * c.box_x, rng.uniform() * c.box_y, r_max + rng.uniform() * insert_height};
-      const int ix = std::min(gx - 1, static_cast<int>(x.x / cx)), iy = std::min(gy - 1, static_cast<int>(x.y / cy));
-      const int iz = std::min(gz - 1, static_cast<int>((x.z - r_max) / cz));
-      bool free = true;
-      for (int dx = -1; dx <= 1 && free; ++dx)
-        for (int dy = -1; dy <= 1 && free; ++dy)
-          for (int dz = -1; dz <= 1 && free; ++dz) {
-            const int z = iz + dz;
-            if (z < 0 || z >= gz) continue;
-            for (std::uint32_t j : grid[cell_index(ix + dx, iy + dy, z)]) {
-              Vec3 d = x - centres[j];
-              d.x -= c.box_x * std::round(d.x / c.box_x);
-              d.y -= c.box_y * std::round(d.y / c.box_y);
-              const double reach = r + radii[j];
-              if (dot(d, d) < reach * reach) {
-                free = false;
-                break;
-              }
-            }
-          }
-      if (!free) continue;
-      grid[cell_index(ix, iy, iz)].push_back(static_cast<std::uint32_t>(centres.size()));
-      centres.push_back(x);
-      radii.push_back(r);
-      placed = true;
+      if (placed.is_free(x, r)) {
+        placed.add(x, r);
+        break;
+      }
     }
   }
-  for (std::size_t k = 0; k < centres.size(); ++k)
-    sim.particles().add(centres[k], radii[k], c.material.density, 0, {0, 0, -c.settling_velocity});
-  report.inserted = centres.size();
-  sim.prepare();
+  return placed;
+}
 
-  // Settle until the rms speed falls below the threshold.
+// Runs until the rms speed sqrt(sum m v^2 / sum m) falls below bed.settle_rms_speed, checked (and
+// reported to `progress`) every bed.check_every steps; InputError past bed.max_settle_time.
+void settle(Simulation& sim, const BedConfig& c, const BedProgress& progress) {
   const Particles& p = sim.particles();
   double total_mass = 0;
-  for (double m : p.mass) total_mass += m;
+  for (double m : p.mass)
+    total_mass += m;
   auto last = std::chrono::steady_clock::now();
   long last_steps = 0;
   while (true) {
     sim.run(c.check_every);
     double ke = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) ke += p.mass[i] * dot(p.velocity[i], p.velocity[i]);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      ke += p.mass[i] * dot(p.velocity[i], p.velocity[i]);
     const double rms = std::sqrt(ke / total_mass);
     const auto now = std::chrono::steady_clock::now();
     const double secs = std::chrono::duration<double>(now - last).count();
-    const double rate = secs > 0 ? static_cast<double>(p.size()) * static_cast<double>(sim.step_count() - last_steps) / secs : 0.0;
+    const double rate =
+        secs > 0 ? static_cast<double>(p.size()) * static_cast<double>(sim.step_count() - last_steps) / secs
+                 : 0.0;
     last = now;
     last_steps = sim.step_count();
     if (progress) progress(sim.time(), rms, rate);
-    if (rms < c.settle_rms_speed) break;
+    if (rms < c.settle_rms_speed) return;
     if (sim.time() > c.max_settle_time) {
       std::ostringstream msg;
-      msg << c.source << ": bed.max_settle_time = " << c.max_settle_time << " s reached with rms speed " << rms
-          << " m/s above bed.settle_rms_speed = " << c.settle_rms_speed << " m/s";
+      msg << c.source << ": bed.max_settle_time = " << c.max_settle_time << " s reached with rms speed "
+          << rms << " m/s above bed.settle_rms_speed = " << c.settle_rms_speed << " m/s";
       throw InputError(msg.str());
     }
   }
+}
+
+// Trims the bed to its height (removes the particles whose centre lies above it) and measures it.
+void trim_and_measure(Simulation& sim, const BedConfig& c, BedReport& report) {
+  const Particles& p = sim.particles();
+  const double area = c.box_x * c.box_y;
   report.settle_time = sim.time();
   report.steps = sim.step_count();
   sim.remove_particles_if_not([&](std::size_t i) { return p.position[i].z <= c.height; });
   report.kept = p.size();
   double mass = 0;
-  for (double m : p.mass) mass += m;
+  for (double m : p.mass)
+    mass += m;
   report.bulk_density = mass / (area * c.height);
   report.slabs = solid_fraction_profile(p, area, c.height, 0.5e-3);
   double v = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) v += sphere_volume_below(p.position[i].z, p.radius[i], c.height);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    v += sphere_volume_below(p.position[i].z, p.radius[i], c.height);
   report.solid_fraction = v / (area * c.height);
+}
+
+} // namespace
+
+Simulation create_bed(const BedConfig& c, BedReport& report, const BedProgress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const SizeSummary sizes = summarise(c.size_distribution);
+  Simulation sim = settling_simulation(c, sizes);
+  const PlacedParticles placed = insert_particles(c, particles_to_insert(c, sizes), sizes);
+  for (std::size_t k = 0; k < placed.centres.size(); ++k)
+    sim.particles().add(placed.centres[k], placed.radii[k], c.material.density, 0,
+                        {0, 0, -c.settling_velocity});
+  report.inserted = placed.centres.size();
+  sim.prepare();
+  settle(sim, c, progress);
+  trim_and_measure(sim, c, report);
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return sim;
 }
