@@ -165,19 +165,18 @@ double sample_diameter(const SizeDistribution& psd, Random& rng) {
   return sample_checked(psd, fraction_sum(psd), rng);
 }
 
-Particles dense_random_packing(std::size_t n, const SizeDistribution& psd, double solid_fraction,
-                               std::uint64_t seed, Box& box_out, double density, PackingReport* report) {
-  const auto t0 = std::chrono::steady_clock::now();
-  check_psd(psd);
-  require_range(solid_fraction, 0.0, false, 0.64, false, "packing", "solid_fraction");
-  require_positive(density, "packing", "density");
-  if (n == 0) throw InputError("packing: needs at least one particle");
-  constexpr double shrink = 1.0 - 5e-4; // radii during the relaxation (see packing.hpp)
-  constexpr double relax = 0.5;         // fraction of each overlap removed per sweep
-  constexpr double tolerance = 1e-4;    // stop: mean overlap (shrunk radii) < tolerance * mean radius
-  constexpr int max_sweeps = 2000;
-  constexpr double momentum = 0.7; // heavy-ball factor on the previous move (see below)
+namespace {
 
+// The random start: radii drawn by number fraction, the periodic cube whose side gives the solid
+// fraction, centres uniform in it (one random-number stream: all radii, then all centres).
+struct RandomStart {
+  Particles particles;
+  Box box;
+  double r_mean = 0.0, r_min = 0.0;
+};
+
+RandomStart random_start(std::size_t n, const SizeDistribution& psd, double solid_fraction,
+                         std::uint64_t seed, double density) {
   Random rng(seed);
   const double total = fraction_sum(psd);
   std::vector<double> radius(n);
@@ -188,27 +187,41 @@ Particles dense_random_packing(std::size_t n, const SizeDistribution& psd, doubl
     r_sum += radius[i];
     r_min = std::min(r_min, radius[i]);
   }
-  const double r_mean = r_sum / static_cast<double>(n);
+  RandomStart start;
+  start.r_mean = r_sum / static_cast<double>(n);
+  start.r_min = r_min;
   const double length = std::cbrt(volume / solid_fraction);
-  Box box;
-  box.lo = {0, 0, 0};
-  box.hi = {length, length, length};
-  box.periodic = {true, true, true};
-
-  Particles p;
+  start.box.lo = {0, 0, 0};
+  start.box.hi = {length, length, length};
+  start.box.periodic = {true, true, true};
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 x;
     for (int a = 0; a < 3; ++a)
       x[a] = length * rng.uniform();
-    p.add(x, radius[i], density);
+    start.particles.add(x, radius[i], density);
   }
+  return start;
+}
 
+struct Relaxation {
+  int sweeps = 0, builds = 0;
+};
+
+// The geometric relaxation of packing.hpp: Jacobi sweeps with heavy-ball momentum on the shrunk radii
+// until the mean overlap is small (or max_sweeps). Leaves the particles' velocities zero.
+Relaxation relax_overlaps(Particles& p, const Box& box, double r_mean, double r_min) {
+  constexpr double shrink = 1.0 - 5e-4; // radii during the relaxation (see packing.hpp)
+  constexpr double relax = 0.5;         // fraction of each overlap removed per sweep
+  constexpr double tolerance = 1e-4;    // stop: mean overlap (shrunk radii) < tolerance * mean radius
+  constexpr int max_sweeps = 2000;
+  constexpr double momentum = 0.7; // heavy-ball factor on the previous move (see below)
   // Skin of one minimum radius: the relaxation moves spheres by up to ~R per sweep at the start.
   const double skin = r_min;
+  const std::size_t n = p.size();
   PairList list;
   std::vector<Vec3> displacement;
-  int sweeps = 0, builds = 0;
-  for (; sweeps < max_sweeps; ++sweeps) {
+  Relaxation r;
+  for (; r.sweeps < max_sweeps; ++r.sweeps) {
     bool rebuild = list.position_at_build.size() != n;
     for (std::size_t i = 0; i < n && !rebuild; ++i) {
       const Vec3 d = p.position[i] - list.position_at_build[i];
@@ -216,7 +229,7 @@ Particles dense_random_packing(std::size_t n, const SizeDistribution& psd, doubl
     }
     if (rebuild) {
       build_pairs(p, box, skin, list); // permutes p, the momentum in p.velocity included
-      ++builds;
+      ++r.builds;
     }
     const OverlapStats s = sweep(p, list, box, shrink, relax, &displacement);
     if (s.contacts == 0 || s.sum / static_cast<double>(s.contacts) < tolerance * r_mean) break;
@@ -230,20 +243,35 @@ Particles dense_random_packing(std::size_t n, const SizeDistribution& psd, doubl
   }
   for (Vec3& v : p.velocity)
     v = {};
+  return r;
+}
+
+} // namespace
+
+Particles dense_random_packing(std::size_t n, const SizeDistribution& psd, double solid_fraction,
+                               std::uint64_t seed, Box& box_out, double density, PackingReport* report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  check_psd(psd);
+  require_range(solid_fraction, 0.0, false, 0.64, false, "packing", "solid_fraction");
+  require_positive(density, "packing", "density");
+  if (n == 0) throw InputError("packing: needs at least one particle");
+  RandomStart start = random_start(n, psd, solid_fraction, seed, density);
+  Particles& p = start.particles;
+  const Relaxation relaxation = relax_overlaps(p, start.box, start.r_mean, start.r_min);
   // Final order: spatially sorted, positions wrapped into the box.
   {
     NeighbourList fresh;
     std::vector<std::uint32_t> new_to_old;
-    rebuild_neighbour_list(p, box, 0.0, fresh, new_to_old);
+    rebuild_neighbour_list(p, start.box, 0.0, fresh, new_to_old);
   }
-  box_out = box;
+  box_out = start.box;
   if (report) {
-    *report = measure_packing(p, box);
-    report->iterations = sweeps;
-    report->list_builds = builds;
+    *report = measure_packing(p, start.box);
+    report->iterations = relaxation.sweeps;
+    report->list_builds = relaxation.builds;
     report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  return p;
+  return std::move(start.particles);
 }
 
 PackingReport measure_packing(Particles p, const Box& box) {
