@@ -88,12 +88,6 @@ double list_bytes(const NeighbourList& l) {
          capacity_bytes(l.slab_start) + capacity_bytes(l.position_at_build);
 }
 
-double default_skin(const Particles& p) {
-  double r_min = std::numeric_limits<double>::infinity();
-  for (double r : p.radius) r_min = std::min(r_min, r);
-  return 0.25 * r_min; // Simulation::prepare()'s default
-}
-
 SimulationSettings bench_settings(ContactModelKind model, int threads) {
   SimulationSettings s;
   s.model = model;
@@ -175,7 +169,7 @@ void BM_ContactLaw(benchmark::State& state) {
   Particles p = b.particles;
   NeighbourList list;
   std::vector<std::uint32_t> new_to_old;
-  rebuild_neighbour_list(p, b.box, default_skin(p), list, new_to_old);
+  rebuild_neighbour_list(p, b.box, default_skin(p.radius), list, new_to_old);
   const Vec3 half = b.box.half_length(), full = b.box.full_length();
   std::vector<PairKinematics> kin;
   for (std::uint32_t i = 0; i < p.size(); ++i)
@@ -211,7 +205,7 @@ void BM_PairGeometry(benchmark::State& state) {
   Particles p = b.particles;
   NeighbourList list;
   std::vector<std::uint32_t> new_to_old;
-  rebuild_neighbour_list(p, b.box, default_skin(p), list, new_to_old);
+  rebuild_neighbour_list(p, b.box, default_skin(p.radius), list, new_to_old);
   const Vec3 half = b.box.half_length(), full = b.box.full_length();
   std::size_t touching = 0;
   for (auto _ : state) {
@@ -257,7 +251,7 @@ void BM_Rebuild(benchmark::State& state) {
   const Bed& b = bed(n);
   set_threads(threads);
   Particles p = b.particles;
-  const double skin = default_skin(p);
+  const double skin = default_skin(p.radius);
   NeighbourList list;
   std::vector<std::uint32_t> new_to_old;
   rebuild_neighbour_list(p, b.box, skin, list, new_to_old);

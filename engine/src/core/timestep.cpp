@@ -14,15 +14,6 @@ TimeStepReport time_step_report(ContactModelKind model, const LawTables& particl
   });
 }
 
-TimeStepReport time_step_report(ContactModelKind model, const HertzParameters& hertz,
-                                const LudingParameters& luding, double r_min, double density,
-                                double characteristic_speed, double dt) {
-  LawTables particles;
-  particles.hertz = hertz;
-  particles.luding = luding;
-  return time_step_report(model, particles, r_min, density, characteristic_speed, dt);
-}
-
 std::string TimeStepReport::describe() const {
   std::ostringstream s;
   s.precision(4);

@@ -25,7 +25,7 @@ struct SimulationSettings {
   // Linear drag a = -drag_rate v [1/s]; drag_rate = |g| / v_terminal gives terminal velocity v_terminal
   // (the bed settling of thesis 2.4.1). 0 = no drag.
   double drag_rate = 0.0;
-  double skin = 0.0;         // Verlet skin [m]; 0 picks 0.2 of the smallest radius... see Simulation()
+  double skin = 0.0;         // Verlet skin [m]; 0 picks default_skin() (neighbour_list.hpp)
   int threads = 0;           // 0 = OpenMP default
 };
 

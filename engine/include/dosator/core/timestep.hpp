@@ -50,11 +50,6 @@ TimeStepReport law_time_step_report(const typename Model::Parameters& p, double 
 // The report of the run's law for the particle material.
 TimeStepReport time_step_report(ContactModelKind model, const LawTables& particles, double r_min,
                                 double density, double characteristic_speed, double dt);
-// Transition: the form the bed, dose and step code call until they pass their Material (remove then).
-TimeStepReport time_step_report(ContactModelKind model, const HertzParameters& hertz,
-                                const LudingParameters& luding, double r_min, double density,
-                                double characteristic_speed, double dt);
-
 // Throws InputError naming `context`.dt when dt is above the safe fraction, unless `force`.
 void check_time_step(const TimeStepReport& report, bool force, const std::string& context);
 
