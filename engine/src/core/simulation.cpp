@@ -175,8 +175,8 @@ void Simulation::pair_forces(const std::vector<typename Law::Parameters>& table,
   // particles, so slabs of one phase never write the same particle, and each particle's sum order is
   // fixed by the list alone (bitwise identical results for any thread count). Static schedule: a thread
   // gets the same block of slabs in both phases, i.e. about the particles it owns in the integration loops
-  // (sorted by x), so particle data stays in its core's cache. Measured on 42,124 particles (2 cores):
-  // 2 threads 10.0 -> 13.4 M particle-steps/s against schedule(dynamic, 1) (bench/RESULTS.md).
+  // (sorted by x), so particle data stays in its core's cache (the measured gain over schedule(dynamic, 1):
+  // bench/RESULTS.md, "Static slab schedule").
   for (std::size_t phase = 0; phase < 2; ++phase) {
 #pragma omp parallel for schedule(static) reduction(+ : touching)
     for (std::size_t s = phase; s < slabs; s += 2) {

@@ -233,9 +233,9 @@ Relaxation relax_overlaps(Particles& p, const Box& box, double r_mean, double r_
     }
     const OverlapStats s = sweep(p, list, box, shrink, relax, &displacement);
     if (s.contacts == 0 || s.sum / static_cast<double>(s.contacts) < tolerance * r_mean) break;
-    // Heavy-ball step: the particle "velocity" holds the previous move (momentum). At N = 10^4,
-    // momentum 0 / 0.5 / 0.7 / 0.8 / 0.9 take 1069 / 525 / 260 / 123 / 232 sweeps to coordination
-    // 4.6 / 4.5 / 4.3 / 3.3 / 0.7: larger factors overshoot and open the contacts. 0.7 keeps Z ~ 4.3.
+    // Heavy-ball step: the particle "velocity" holds the previous move (momentum). Larger factors than 0.7
+    // overshoot and open the contacts; smaller ones need many more sweeps (the measured trade-off:
+    // bench/RESULTS.md, "Packing").
     for (std::size_t i = 0; i < n; ++i) {
       p.velocity[i] = momentum * p.velocity[i] + displacement[i];
       p.position[i] += p.velocity[i];

@@ -53,8 +53,8 @@ struct PackingReport {
 //    about 0.55). The box is written to `box_out` (lo = 0, hi = L, periodic on all three axes).
 //  - Centres are uniform in the box, then the overlaps are relaxed geometrically: every sweep moves both
 //    spheres of each overlapping pair apart along their normal by 0.5 of the overlap, shared in inverse
-//    proportion to their masses (Jacobi sweep), plus 0.7 of the previous move (heavy-ball momentum,
-//    about 4x fewer sweeps than plain Jacobi at nearly the same coordination). Candidate pairs come from
+//    proportion to their masses (Jacobi sweep), plus 0.7 of the previous move (heavy-ball momentum: far
+//    fewer sweeps than plain Jacobi at nearly the same coordination). Candidate pairs come from
 //    a private Verlet list (cell list, 13-cell half stencil, skin = smallest radius, rebuilt when a
 //    sphere has moved half the skin).
 //  - The radii are shrunk by (1 - 5e-4) during the relaxation and restored afterwards, so that the
@@ -62,7 +62,7 @@ struct PackingReport {
 //    contact network of a settled cohesive bed (Luding f0/k1 = 1e-7 m = 1.25e-3 R at the mean size).
 //  - Stop criterion: the mean overlap of the touching pairs at the shrunk radii is below 1e-4 of the
 //    mean radius (or 2000 sweeps). At the true radii the thesis PSD at 0.58 then gives mean overlap
-//    1.13e-3 <R>, max ~1e-2 <R>, coordination 4.3 (N = 10^4: 260 sweeps, 0.3 s; 10^5: 285, ~3 s).
+//    1.13e-3 <R>, max ~1e-2 <R>, coordination 4.3 (sweeps and times: bench/RESULTS.md, "Packing").
 // Deterministic for a given (n, psd, solid_fraction, seed) on every platform and thread count
 // (serial sweeps; Random is splitmix64). Velocities are zero. The particle order is the engine's
 // spatial (cell) order. Throws InputError if the box is shorter than 3 cutoffs (n too small).
