@@ -9,7 +9,8 @@ target_link_libraries(dosator_verification PUBLIC dosator_engine dosator_analyti
 target_compile_definitions(dosator_verification PRIVATE
   DOSATOR_VERIFICATION_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_verification.py")
 
-# `dosator verify --report DIR` (engine/app/main.cpp compiles it only with DOSATOR_HAVE_VERIFY).
+# `dosator verify --report DIR` (engine/app/verify.cpp and its line in engine/app/subcommand.hpp compile only
+# with DOSATOR_HAVE_VERIFY).
 target_link_libraries(dosator PRIVATE dosator_verification)
 target_compile_definitions(dosator PRIVATE DOSATOR_HAVE_VERIFY)
 
