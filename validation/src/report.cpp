@@ -1,10 +1,10 @@
 // The Table 4 report: the table with this engine's masses, the bed and trace tables, the plots, README.md.
 #include "dosator/validation/report.hpp"
 
-#include "dosator/io/config.hpp"
 #include "dosator/io/atomic_file.hpp"
-#include "dosator/io/state_file.hpp"
+#include "dosator/io/config.hpp"
 #include "dosator/io/trace_file.hpp"
+#include "dosator/process/bed_file.hpp"
 #include "dosator/version.hpp"
 #include "report_files.hpp"
 #include "tasks.hpp"
@@ -66,16 +66,15 @@ struct BedInfo {
 BedInfo bed_info(const fs::path& bed) {
   BedInfo b;
   if (!fs::exists(bed)) return b;
-  std::map<std::string, double> numbers;
-  const Simulation::State s = read_state(bed, nullptr, &numbers);
+  const BedFile f = read_bed_file(bed); // a file that is not a bed is refused, naming the attribute
   b.have = true;
-  b.particles = s.particles.size();
-  b.bulk_density = numbers["bulk_density"];
-  b.solid_fraction = numbers["solid_fraction"];
-  b.height = numbers["bed_height"];
-  b.settling_velocity = numbers["settling_velocity"];
-  b.box_x = numbers["box_x"];
-  b.box_y = numbers["box_y"];
+  b.particles = f.state.particles.size();
+  b.bulk_density = f.bulk_density.value_or(0);
+  b.solid_fraction = f.solid_fraction.value_or(0);
+  b.height = f.bed_height;
+  b.settling_velocity = f.settling_velocity.value_or(0);
+  b.box_x = f.box_x;
+  b.box_y = f.box_y;
   return b;
 }
 

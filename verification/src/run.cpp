@@ -1,6 +1,8 @@
 // Running a case at dt0, dt0/2, dt0/4 and judging each quantity (see verification.hpp).
 #include "dosator/verification/verification.hpp"
 
+#include "dosator/io/atomic_file.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -16,9 +18,9 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 // scale an engine error is indistinguishable from the reference's own.
 constexpr double reference_floor = 1e-8;
 
-void write_csv(const std::filesystem::path& file, const Run& r) {
-  std::ofstream o(file);
-  o << "t,delta_n,f_n,v_z,delta_t,f_t,v_x,omega_y,ref_delta_n,ref_f_n,ref_v_z,ref_delta_t,ref_f_t,ref_v_x,ref_omega_y\n";
+void write_rows(std::ostream& o, const Run& r) {
+  o << "t,delta_n,f_n,v_z,delta_t,f_t,v_x,omega_y,ref_delta_n,ref_f_n,ref_v_z,ref_delta_t,ref_f_t,ref_v_x,"
+       "ref_omega_y\n";
   o << std::setprecision(10);
   // engine at every step (for the hysteresis branches), reference where it has samples
   const std::size_t ns = r.ref.samples.size();
@@ -30,12 +32,16 @@ void write_csv(const std::filesystem::path& file, const Run& r) {
     const std::size_t s = k / static_cast<std::size_t>(r.stride);
     if (k % static_cast<std::size_t>(r.stride) == 0 && s < ns) {
       const analytic::Sample& q = r.ref.samples[s];
-      o << ',' << q.delta_n << ',' << q.f_n << ',' << q.v_z << ',' << q.delta_t << ',' << q.f_t << ',' << q.v_x
-        << ',' << q.omega_y << '\n';
+      o << ',' << q.delta_n << ',' << q.f_n << ',' << q.v_z << ',' << q.delta_t << ',' << q.f_t << ','
+        << q.v_x << ',' << q.omega_y << '\n';
     } else {
       o << ",,,,,,,\n";
     }
   }
+}
+
+void write_csv(const std::filesystem::path& file, const Run& r) {
+  write_file_atomically(file, [&](std::ostream& o) { write_rows(o, r); });
 }
 } // namespace
 
@@ -63,7 +69,8 @@ CaseResult run_case(const Case& k, const std::filesystem::path* trace_dir) {
     c.output_every = 1;
     const std::vector<ContactTraceRow> rows = run_contact_case(c, k.force_dt).rows;
     const Run run{c, rows, k.c.output_every * f, ref};
-    for (std::size_t q = 0; q < k.quantities.size(); ++q) values[q][level] = k.quantities[q].engine(run);
+    for (std::size_t q = 0; q < k.quantities.size(); ++q)
+      values[q][level] = k.quantities[q].engine(run);
     if (level == L - 1 && trace_dir && !k.plot.empty()) write_csv(*trace_dir / (k.id + ".csv"), run);
   }
   for (std::size_t q = 0; q < k.quantities.size(); ++q) {
@@ -79,7 +86,8 @@ CaseResult run_case(const Case& k, const std::filesystem::path* trace_dir) {
     r.reference = refv;
     r.engine = values[q][L - 1];
     r.err.resize(L);
-    for (int l = 0; l < L; ++l) r.err[l] = Q.trace_error ? values[q][l] : std::fabs(values[q][l] - refv) / scale;
+    for (int l = 0; l < L; ++l)
+      r.err[l] = Q.trace_error ? values[q][l] : std::fabs(values[q][l] - refv) / scale;
     // Observed order: least-squares slope of log2(err) over the levels above the reference floor.
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     int n = 0;
@@ -92,7 +100,8 @@ CaseResult run_case(const Case& k, const std::filesystem::path* trace_dir) {
     // Tolerance: the finest error may not exceed what the lowest acceptable order predicts from any
     // coarser run (the envelope err_k 2^-p_lo (L-1-k)), plus the reference floor; capped by a published one.
     double tol = 0;
-    for (int l = 0; l < L - 1; ++l) tol = std::max(tol, r.err[l] * std::pow(2.0, -Q.band.lo * (L - 1 - l)));
+    for (int l = 0; l < L - 1; ++l)
+      tol = std::max(tol, r.err[l] * std::pow(2.0, -Q.band.lo * (L - 1 - l)));
     if (Q.band.lo <= 0.0) tol = 0.0; // exact quantities: round-off only
     tol = std::min(tol + reference_floor, Q.cap);
     r.tolerance = tol;
