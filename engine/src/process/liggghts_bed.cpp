@@ -68,39 +68,43 @@ LiggghtsData bed_to_liggghts(const BedFile& bed, const std::string& title) {
   return bed_to_liggghts(bed.state, bed.box_x, bed.box_y, bed.density, title);
 }
 
-ImportedBed liggghts_to_bed(const LiggghtsData& d, const ImportOptions& o) {
+namespace {
+
+// One density: the bed format (and the Hertz cohesion, Eq. 15) has one particle density.
+double import_density(const LiggghtsData& d, const ImportOptions& o) {
   const std::string& src = o.source;
-  if (d.atoms.empty()) throw InputError(src + ": no atoms");
-  // One density: the bed format (and the Hertz cohesion, Eq. 15) has one particle density.
-  double density = 0;
   if (o.density) {
-    density = *o.density;
+    const double density = *o.density;
     if (!(density > 0) || !std::isfinite(density))
       throw InputError(src + ": --density " + std::to_string(density) + " must be positive");
-  } else {
-    const LiggghtsAtom& first = d.atoms.front();
-    density = first.density;
-    for (const LiggghtsAtom& a : d.atoms)
-      if (a.density != density) {
-        char b[512];
-        std::snprintf(
-            b, sizeof b,
-            "%s:%d: atom %lld has density %.17g, atom %lld (line %d) has %.17g: a dosator bed holds one "
-            "particle density; give --density RHO to use one for every atom",
-            src.c_str(), a.line, static_cast<long long>(a.id), a.density, static_cast<long long>(first.id),
-            first.line, density);
-        throw InputError(b);
-      }
+    return density;
   }
-  const double lx = d.hi.x - d.lo.x, ly = d.hi.y - d.lo.y;
-  Material m;
-  m.density = density;
-  SimulationSettings settings;
-  Simulation sim = make_bed_simulation(ContactModelKind::luding, m, m, lx, ly, settings);
-  Particles& p = sim.particles();
+  const LiggghtsAtom& first = d.atoms.front();
+  for (const LiggghtsAtom& a : d.atoms)
+    if (a.density != first.density) {
+      char b[512];
+      std::snprintf(
+          b, sizeof b,
+          "%s:%d: atom %lld has density %.17g, atom %lld (line %d) has %.17g: a dosator bed holds one "
+          "particle density; give --density RHO to use one for every atom",
+          src.c_str(), a.line, static_cast<long long>(a.id), a.density, static_cast<long long>(first.id),
+          first.line, first.density);
+      throw InputError(b);
+    }
+  return first.density;
+}
+
+struct AddedAtoms {
+  std::size_t types_used = 0;
+  double z_max = 0; // highest particle centre [m]
+};
+
+// The atoms as particles of `p` (positions wrapped into [0, lx) x [0, ly), ids = LIGGGHTS id - 1).
+AddedAtoms add_atoms(const LiggghtsData& d, const std::string& src, double density, double lx, double ly,
+                     Particles& p) {
+  AddedAtoms added;
+  std::vector<int> types;
   std::uint64_t next_id = 0;
-  std::vector<int> types_used;
-  double z_max = 0;
   for (const LiggghtsAtom& a : d.atoms) {
     const Vec3 x{wrap(a.position.x - d.lo.x, lx), wrap(a.position.y - d.lo.y, ly), a.position.z};
     if (!(x.z > 0.0)) {
@@ -117,51 +121,75 @@ ImportedBed liggghts_to_bed(const LiggghtsData& d, const ImportOptions& o) {
     }
     p.id.back() = static_cast<std::uint64_t>(a.id - 1);
     next_id = std::max(next_id, static_cast<std::uint64_t>(a.id));
-    if (std::find(types_used.begin(), types_used.end(), a.type) == types_used.end())
-      types_used.push_back(a.type);
-    z_max = std::max(z_max, x.z);
+    if (std::find(types.begin(), types.end(), a.type) == types.end()) types.push_back(a.type);
+    added.z_max = std::max(added.z_max, x.z);
   }
   p.next_id = next_id;
-  try {
-    sim.prepare();
-  } catch (const InputError& e) {
-    throw InputError(src + ": " + e.what());
-  }
+  added.types_used = types.size();
+  return added;
+}
 
-  ImportedBed out;
-  BedFile& bed = out.bed;
-  bed.state = sim.state();
-  bed.state.time = 0;
-  bed.state.steps = 0;
-  const double h = o.bed_height ? *o.bed_height : z_max;
-  if (!(h > 0) || !std::isfinite(h)) throw InputError(src + ": --bed-height must be positive");
+// The bed's attributes: box, density, height h (given or the highest centre), bulk density and solid
+// fraction below h, and where it came from.
+void describe_imported_bed(const ImportOptions& o, double h, BedFile& bed) {
+  if (!(h > 0) || !std::isfinite(h)) throw InputError(o.source + ": --bed-height must be positive");
+  const Particles& p = bed.state.particles;
   double mass = 0, volume = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     mass += p.mass[i];
     volume += sphere_volume_below(p.position[i].z, p.radius[i], h);
   }
-  const double area = lx * ly;
-  bed.box_x = lx;
-  bed.box_y = ly;
-  bed.density = density;
+  const double area = bed.box_x * bed.box_y;
   bed.bed_height = h;
   bed.bulk_density = mass / (area * h);
   bed.solid_fraction = volume / (area * h);
-  const std::string abs = std::filesystem::absolute(src).string();
+  const std::string abs = std::filesystem::absolute(o.source).string();
   bed.kind = "bed";
   bed.source = abs;
   bed.config = "# imported from the LIGGGHTS data file " + abs + " by dosator import-liggghts\n";
-  if (types_used.size() > 1)
-    out.notes.push_back(
-        std::to_string(types_used.size()) +
-        " atom types are used; a bed has one particle material, so every particle gets the run's "
-        "[luding] / [hertz] table");
-  if (!d.has_velocities) out.notes.push_back("no Velocities section: every particle starts at rest");
+}
+
+// What the user should know about the import.
+std::vector<std::string> import_notes(const LiggghtsData& d, std::size_t types_used) {
+  std::vector<std::string> notes;
+  if (types_used > 1)
+    notes.push_back(std::to_string(types_used) +
+                    " atom types are used; a bed has one particle material, so every particle gets the run's "
+                    "[luding] / [hertz] table");
+  if (!d.has_velocities) notes.emplace_back("no Velocities section: every particle starts at rest");
   if (d.lo.z != 0.0) {
     char b[128];
     std::snprintf(b, sizeof b, "the data file's zlo is %g m; the floor of the bed is at z = 0", d.lo.z);
-    out.notes.emplace_back(b);
+    notes.emplace_back(b);
   }
+  return notes;
+}
+
+} // namespace
+
+ImportedBed liggghts_to_bed(const LiggghtsData& d, const ImportOptions& o) {
+  if (d.atoms.empty()) throw InputError(o.source + ": no atoms");
+  const double density = import_density(d, o);
+  const double lx = d.hi.x - d.lo.x, ly = d.hi.y - d.lo.y;
+  Material m;
+  m.density = density;
+  Simulation sim = make_bed_simulation(ContactModelKind::luding, m, m, lx, ly, SimulationSettings{});
+  const AddedAtoms added = add_atoms(d, o.source, density, lx, ly, sim.particles());
+  try {
+    sim.prepare();
+  } catch (const InputError& e) {
+    throw InputError(o.source + ": " + e.what());
+  }
+  ImportedBed out;
+  BedFile& bed = out.bed;
+  bed.state = sim.state();
+  bed.state.time = 0;
+  bed.state.steps = 0;
+  bed.box_x = lx;
+  bed.box_y = ly;
+  bed.density = density;
+  describe_imported_bed(o, o.bed_height ? *o.bed_height : added.z_max, bed);
+  out.notes = import_notes(d, added.types_used);
   return out;
 }
 
