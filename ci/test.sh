@@ -25,6 +25,9 @@ cmake -S "$root/ci/consumer" -B "$root/build/consumer" -DCMAKE_PREFIX_PATH="$roo
 cmake --build "$root/build/consumer" -j"$(nproc)" >/dev/null
 "$root/build/consumer/dosator_consumer"
 "$root/build/install-test/bin/dosator" --version
+# the installed program finds its own plot script (share/dosator/scripts), here on a trace of validation.ci
+"$root/build/install-test/bin/dosator" plot "$root/build/validation/ci/traces/run01_luding.h5" \
+  --out "$root/build/install-test/run01.png"
 
 echo "== Unit tests under ASan + UBSan"
 # Only the executables that carry the unit label are built here.

@@ -22,6 +22,8 @@ install(TARGETS ${DOSATOR_EXPORTED_TARGETS} EXPORT dosator-targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS dosator RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# `dosator plot` finds its script beside an installed program (engine/app/plot.cpp).
+install(FILES ${PROJECT_SOURCE_DIR}/engine/scripts/plot_trace.py DESTINATION ${CMAKE_INSTALL_DATADIR}/dosator/scripts)
 foreach(dir engine analytic verification validation)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/include/dosator)
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/include/dosator DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -26,11 +26,23 @@ struct PlotArguments {
   std::string out;
 };
 
+// The plot script: $DOSATOR_SCRIPT_DIR if set, else <prefix>/share/dosator/scripts beside an installed
+// program (cmake --install), else the source tree's engine/scripts (a program in its build tree).
+std::filesystem::path plot_script() {
+  namespace fs = std::filesystem;
+  const char* name = "plot_trace.py";
+  if (const char* dir = std::getenv("DOSATOR_SCRIPT_DIR")) return fs::path(dir) / name;
+  const fs::path source = fs::path(DOSATOR_SCRIPT_DIR) / name;
+  std::error_code ec;
+  const fs::path installed = fs::read_symlink("/proc/self/exe", ec).parent_path().parent_path() / "share" /
+                             "dosator" / "scripts" / name;
+  return !ec && fs::exists(installed) ? installed : source;
+}
+
 int run_plot(const PlotArguments& a) {
   for (const std::string& t : a.traces)
     (void)read_trace(t); // clear errors before python starts
-  std::string script = std::string(DOSATOR_SCRIPT_DIR) + "/plot_trace.py";
-  if (const char* dir = std::getenv("DOSATOR_SCRIPT_DIR")) script = std::string(dir) + "/plot_trace.py";
+  const std::string script = plot_script().string();
   if (!std::filesystem::exists(script)) throw std::runtime_error("plot script not found: " + script);
   std::string cmd = "/usr/bin/python3 '" + script + "' --out '" + a.out + "'";
   for (const std::string& t : a.traces)
