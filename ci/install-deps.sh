@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(build-essential cmake pkg-config
           libeigen3-dev libgsl-dev libsundials-dev libgtest-dev libbenchmark-dev libhdf5-dev
-          libtomlplusplus-dev libcli11-dev
+          libtomlplusplus-dev libcli11-dev libxxhash-dev
           python3-numpy python3-h5py python3-matplotlib
           cppcheck clang-tidy)
 missing=()
