@@ -8,21 +8,35 @@
 #include "dosator/contact/luding.hpp"
 #include "dosator/contact/tangential.hpp"
 
+#include <concepts>
+
 namespace dosator {
 
 template <class NormalModel>
 struct ContactLaw {
   using Parameters = typename NormalModel::Parameters;
 
-  static ContactForce evaluate(const PairKinematics& k, const Parameters& p, ContactHistory& h, double dt) {
-    const Vec3& n = k.normal;
-    const double v_n = dot(k.relative_velocity, n);
-    const Vec3 v_t = k.relative_velocity - v_n * n;
-    TangentialInput tangential{};
-    const double fn = NormalModel::evaluate(k, v_n, p, h, tangential);
-    const Vec3 ft = coulomb_spring(h, n, v_t, dt, tangential);
+  // T = double: one contact (the public API); T = Lanes: W contacts of the SIMD pair loop, the same code.
+  template <class T>
+  static ContactForceOf<T> evaluate(const PairKinematicsOf<T>& k, const Parameters& p, ContactHistoryOf<T>& h,
+                                    double dt) {
+    const Vec3Of<T>& n = k.normal;
+    const T v_n = dot(k.relative_velocity, n);
+    const Vec3Of<T> v_t = k.relative_velocity - v_n * n;
+    TangentialInputOf<T> tangential{};
+    const T fn = NormalModel::evaluate(k, v_n, p, h, tangential);
+    const Vec3Of<T> ft = coulomb_spring<T>(h, n, v_t, dt, tangential);
     return {fn * n + ft, ft, fn};
   }
+};
+
+// A normal sub-model the SIMD pair loop can run on lane type L: its evaluate is a template over the lane
+// type (a law whose evaluate takes doubles only, such as a test law, runs on the scalar path).
+template <class NormalModel, class L>
+concept LaneNormalModel = requires(const PairKinematicsOf<L>& k, L v_n,
+                                   const typename NormalModel::Parameters& p, ContactHistoryOf<L>& h,
+                                   TangentialInputOf<L>& t) {
+  { NormalModel::evaluate(k, v_n, p, h, t) } -> std::same_as<L>;
 };
 
 using HertzLaw = ContactLaw<HertzNormal>;

@@ -1,4 +1,5 @@
-// Hertz normal sub-model (thesis Eq. 7-15 with the damping of NOTES item 1, the LIGGGHTS form the thesis ran).
+// Hertz normal sub-model (thesis Eq. 7-15 with the damping of NOTES item 1, the LIGGGHTS form the thesis
+// ran).
 #pragma once
 #include "dosator/contact/kinematics.hpp"
 #include "dosator/contact/law_traits.hpp"
@@ -28,9 +29,9 @@ struct HertzParameters {
 
 // Constants of one material pair, computed once (mixing of Eq. 9-10).
 struct HertzPairParameters {
-  double youngs_eff = 0;        // Y_eff [Pa], Eq. 9
-  double shear_eff = 0;         // G_eff [Pa], Eq. 10
-  double normal_damping_factor = 0; // gamma_n = factor sqrt(m_eff sqrt(R_eff delta_n)) [sqrt(Pa)]
+  double youngs_eff = 0;               // Y_eff [Pa], Eq. 9
+  double shear_eff = 0;                // G_eff [Pa], Eq. 10
+  double normal_damping_factor = 0;    // gamma_n = factor sqrt(m_eff sqrt(R_eff delta_n)) [sqrt(Pa)]
   double tangential_damping_ratio = 0; // gamma_t / gamma_n = sqrt(S_t / S_n) = sqrt(4 G_eff / Y_eff)
   double friction = 0;
   double cohesion_coefficient = 0; // F_0 = -cohesion_coefficient R_eff^3 [N/m^3] = Bo rho g 4/3 pi (Eq. 15)
@@ -53,22 +54,24 @@ inline double restitution_beta(double e) {
 struct HertzNormal {
   using Parameters = HertzPairParameters;
   // Returns the normal force and fills the tangential inputs that depend on the normal state.
-  static double evaluate(const PairKinematics& k, double normal_velocity, const Parameters& p,
-                         ContactHistory& /*history*/, TangentialInput& tangential) {
-    const double sqrt_rd = std::sqrt(k.effective_radius * k.overlap);
-    const double spring = (4.0 / 3.0) * p.youngs_eff * sqrt_rd * k.overlap;     // k_n delta_n, Eq. 11
+  template <class T>
+  static T evaluate(const PairKinematicsOf<T>& k, T normal_velocity, const Parameters& p,
+                    ContactHistoryOf<T>& /*history*/, TangentialInputOf<T>& tangential) {
+    using lane::abs, lane::sqrt;
+    const T sqrt_rd = sqrt(k.effective_radius * k.overlap);
+    const T spring = (4.0 / 3.0) * p.youngs_eff * sqrt_rd * k.overlap; // k_n delta_n, Eq. 11
     // gamma_n = -2 sqrt(5/6) beta sqrt(S_n m_eff), S_n = 2 Y_eff sqrt(R delta) (NOTES item 1).
-    const double gamma_n = p.normal_damping_factor * std::sqrt(k.effective_mass * sqrt_rd);
-    const double r3 = k.effective_radius * k.effective_radius * k.effective_radius;
-    const double f0 = -p.cohesion_coefficient * r3;                             // Eq. 15
-    const double repulsive = spring - gamma_n * normal_velocity;                // Eq. 1 without F_0
-    tangential.stiffness = 8.0 * p.shear_eff * sqrt_rd;                         // k_t = S_t, Eq. 12
-    tangential.damping = p.tangential_damping_ratio * gamma_n;                  // NOTES item 1
+    const T gamma_n = p.normal_damping_factor * sqrt(k.effective_mass * sqrt_rd);
+    const T r3 = k.effective_radius * k.effective_radius * k.effective_radius;
+    const T f0 = -p.cohesion_coefficient * r3;                 // Eq. 15
+    const T repulsive = spring - gamma_n * normal_velocity;    // Eq. 1 without F_0
+    tangential.stiffness = 8.0 * p.shear_eff * sqrt_rd;        // k_t = S_t, Eq. 12
+    tangential.damping = p.tangential_damping_ratio * gamma_n; // NOTES item 1
     tangential.mu_static = p.friction;
     tangential.mu_dynamic = p.friction;
     // Coulomb load: the non-cohesive part of the normal force, as Eq. 21 does for the Luding model
     // (cohesion presses the surfaces together and so adds to the frictional strength).
-    tangential.coulomb_force = std::fabs(repulsive);
+    tangential.coulomb_force = abs(repulsive);
     tangential.variant = SlipVariant::liggghts;
     return repulsive + f0;
   }

@@ -34,8 +34,9 @@ struct LudingPairParameters {
   double k1 = 0, k2max = 0, kc = 0; // [N/m]
   // delta*_max = plastic_limit_factor R_eff = k2max/(k2max-k1) phi_f 2 R_eff (Eq. 17); +inf when k2max = k1
   double plastic_limit_factor = 0;
-  double f0 = 0;                   // [N]
-  double damping_factor = 0;       // gamma_n = damping_factor sqrt(m_eff) = sqrt(4 m_eff k1/(1+(pi/ln e)^2)), Eq. 20
+  double f0 = 0; // [N]
+  double damping_factor =
+      0; // gamma_n = damping_factor sqrt(m_eff) = sqrt(4 m_eff k1/(1+(pi/ln e)^2)), Eq. 20
   double mu_s = 0, mu_d = 0;
   double tangential_stiffness = 0; // k_t = f_k k1 (Eq. 22) [N/m]
   double f_gamma = 0;              // gamma_t = f_gamma gamma_n (Eq. 23)
@@ -49,47 +50,47 @@ LudingPairParameters mix_luding(const LudingParameters& a, const LudingParameter
 
 struct LudingNormal {
   using Parameters = LudingPairParameters;
-  static double evaluate(const PairKinematics& k, double normal_velocity, const Parameters& p,
-                         ContactHistory& h, TangentialInput& tangential) {
-    const double delta = k.overlap;
-    const double plastic_limit = p.plastic_limit_factor * k.effective_radius; // delta*_max, Eq. 17
-    double delta_max = std::max(h.delta_max, delta);
-    double k2;
-    double f;
-    if (delta_max >= plastic_limit) {
-      // Beyond the plastic flow limit: load and unload on the k2max line through (delta*_max, k1 delta*_max).
-      k2 = p.k2max;
-      f = k2 * (delta - plastic_limit) + p.k1 * plastic_limit;
-    } else {
-      k2 = p.k1 + (p.k2max - p.k1) * (delta_max / plastic_limit); // Eq. 18
-      f = std::min(p.k1 * delta, k2 * (delta - delta_max) + p.k1 * delta_max); // Eq. 19, first two cases
-    }
-    if (f <= -p.kc * delta) {
-      // Cohesive branch (Eq. 19, third case). delta_max moves so that the un/reloading line through it
-      // meets the cohesive line at the current overlap, and a later reload leaves it continuously.
-      // NOTES item 3 writes delta_max := (k2 + kc)/(k2 - k1) delta with the k2 of the *old* delta_max; but
-      // k2 itself depends on delta_max (Eq. 18), so after that reset the line no longer passes through
-      // (delta, -kc delta): a contact at rest leaves the cohesive line on the next step (a force jump of up
-      // to ~20 % with Table 3's values). We solve k2(dm) (delta - dm) + k1 dm = -kc delta for dm with
-      // k2(dm) = k1 + (k2max - k1) dm / delta*_max, the self-consistent root (the fixed point the LIGGGHTS
-      // reset converges to, and the continuous limit used by analytic/):
-      //   dm = (delta + sqrt(delta^2 + 4 (k1 + kc) delta delta*_max / (k2max - k1))) / 2.
-      // On the k2max line (beyond the plastic limit) the line does not depend on delta_max; the cohesive
-      // line is reached there only below the intersection, where the root is < delta*_max.
-      f = -p.kc * delta;
-      if (p.k2max > p.k1) {
-        const double c = 4.0 * (p.k1 + p.kc) * delta * plastic_limit / (p.k2max - p.k1);
-        delta_max = std::min(0.5 * (delta + std::sqrt(delta * delta + c)), std::max(delta_max, plastic_limit));
-      }
+  // Branches on the overlap are selects (lanes.hpp); branches on the pair constants alone are the same for
+  // every lane and stay branches.
+  template <class T>
+  static T evaluate(const PairKinematicsOf<T>& k, T normal_velocity, const Parameters& p,
+                    ContactHistoryOf<T>& h, TangentialInputOf<T>& tangential) {
+    using lane::abs, lane::max, lane::min, lane::select, lane::sqrt;
+    const T delta = k.overlap;
+    const T plastic_limit = p.plastic_limit_factor * k.effective_radius; // delta*_max, Eq. 17
+    T delta_max = max(h.delta_max, delta);
+    // Beyond the plastic flow limit: load and unload on the k2max line through (delta*_max, k1 delta*_max).
+    const T plastic = p.k2max * (delta - plastic_limit) + p.k1 * plastic_limit;
+    const T k2 = p.k1 + (p.k2max - p.k1) * (delta_max / plastic_limit); // Eq. 18
+    const T elastic =
+        min(p.k1 * delta, k2 * (delta - delta_max) + p.k1 * delta_max); // Eq. 19, first two cases
+    T f = select(delta_max >= plastic_limit, plastic, elastic);
+    // Cohesive branch (Eq. 19, third case). delta_max moves so that the un/reloading line through it
+    // meets the cohesive line at the current overlap, and a later reload leaves it continuously.
+    // NOTES item 3 writes delta_max := (k2 + kc)/(k2 - k1) delta with the k2 of the *old* delta_max; but
+    // k2 itself depends on delta_max (Eq. 18), so after that reset the line no longer passes through
+    // (delta, -kc delta): a contact at rest leaves the cohesive line on the next step (a force jump of up
+    // to ~20 % with Table 3's values). We solve k2(dm) (delta - dm) + k1 dm = -kc delta for dm with
+    // k2(dm) = k1 + (k2max - k1) dm / delta*_max, the self-consistent root (the fixed point the LIGGGHTS
+    // reset converges to, and the continuous limit used by analytic/):
+    //   dm = (delta + sqrt(delta^2 + 4 (k1 + kc) delta delta*_max / (k2max - k1))) / 2.
+    // On the k2max line (beyond the plastic limit) the line does not depend on delta_max; the cohesive
+    // line is reached there only below the intersection, where the root is < delta*_max.
+    const MaskOf<T> cohesive = f <= -p.kc * delta;
+    f = select(cohesive, -p.kc * delta, f);
+    if (p.k2max > p.k1) {
+      const T c = 4.0 * (p.k1 + p.kc) * delta * plastic_limit / (p.k2max - p.k1);
+      const T root = min(0.5 * (delta + sqrt(delta * delta + c)), max(delta_max, plastic_limit));
+      delta_max = select(cohesive, root, delta_max);
     }
     h.delta_max = delta_max;
-    const double gamma_n = p.damping_factor * std::sqrt(k.effective_mass);
-    const double fn = f - gamma_n * normal_velocity + p.f0;
+    const T gamma_n = p.damping_factor * sqrt(k.effective_mass);
+    const T fn = f - gamma_n * normal_velocity + p.f0;
     tangential.stiffness = p.tangential_stiffness;
     tangential.damping = p.f_gamma * gamma_n;
     tangential.mu_static = p.mu_s;
     tangential.mu_dynamic = p.mu_d;
-    tangential.coulomb_force = std::fabs(fn + p.kc * delta - p.f0); // Eq. 21
+    tangential.coulomb_force = abs(fn + p.kc * delta - p.f0); // Eq. 21
     tangential.variant = p.slip_variant;
     return fn;
   }

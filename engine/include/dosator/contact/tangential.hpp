@@ -6,52 +6,50 @@
 
 namespace dosator {
 
-struct TangentialInput {
-  double stiffness;     // k_t [N/m]
-  double damping;       // gamma_t [kg/s]
-  double mu_static;     // sliding starts when k_t |delta_t| > mu_static F_C (Eq. 4)
-  double mu_dynamic;    // force while sliding = mu_dynamic F_C (Hertz: = mu_static)
-  double coulomb_force; // F_C >= 0 [N]: the normal load the Coulomb criterion uses
-  SlipVariant variant;
+template <class T>
+struct TangentialInputOf {
+  T stiffness = 0.0;                           // k_t [N/m]
+  T damping = 0.0;                             // gamma_t [kg/s]
+  T mu_static = 0.0;                           // sliding starts when k_t |delta_t| > mu_static F_C (Eq. 4)
+  T mu_dynamic = 0.0;                          // force while sliding = mu_dynamic F_C (Hertz: = mu_static)
+  T coulomb_force = 0.0;                       // F_C >= 0 [N]: the normal load the Coulomb criterion uses
+  SlipVariant variant = SlipVariant::liggghts; // the same for every lane (one pair table entry)
 };
+using TangentialInput = TangentialInputOf<double>;
 
 // Advances the spring by v_t dt after bringing it into the current tangent plane (magnitude kept,
-// as LIGGGHTS does), applies the Coulomb limit and returns the tangential force on i.
-inline Vec3 coulomb_spring(ContactHistory& h, const Vec3& n, const Vec3& v_t, double dt,
-                           const TangentialInput& in) {
+// as LIGGGHTS does), applies the Coulomb limit and returns the tangential force on i. Branches are
+// selects (lanes.hpp): each value below is what the branch that selects it computes.
+template <class T>
+Vec3Of<T> coulomb_spring(ContactHistoryOf<T>& h, const Vec3Of<T>& n, const Vec3Of<T>& v_t, double dt,
+                         const TangentialInputOf<T>& in) {
+  using lane::is_set, lane::select, lane::sqrt, lane::to_flag;
   // Rotate the stored spring into the plane normal to n. Rescaling to the old length keeps the stored
   // elastic energy when the contact plane turns (rigid-body rotation of the pair must not load it).
-  Vec3 s = h.spring;
-  const double old_len2 = dot(s, s);
-  if (old_len2 > 0.0) {
-    s -= dot(s, n) * n;
-    const double new_len2 = dot(s, s);
-    if (new_len2 > 0.0) s *= std::sqrt(old_len2 / new_len2);
-  }
+  const Vec3Of<T> stored = h.spring;
+  const T old_len2 = dot(stored, stored);
+  const Vec3Of<T> projected = stored - dot(stored, n) * n;
+  const T new_len2 = dot(projected, projected);
+  const Vec3Of<T> rescaled = projected * sqrt(old_len2 / new_len2);
+  Vec3Of<T> s = select(old_len2 > 0.0, select(new_len2 > 0.0, rescaled, projected), stored);
   s += dt * v_t; // Eq. 5
-  const double spring_force2 = in.stiffness * in.stiffness * dot(s, s);
-  const double static_limit = in.mu_static * in.coulomb_force;
-  const double dynamic_limit = in.mu_dynamic * in.coulomb_force;
-  const bool slips = spring_force2 > static_limit * static_limit;
-  const bool held = in.variant == SlipVariant::hold && h.sliding != 0 &&
-                    spring_force2 > dynamic_limit * dynamic_limit;
-  Vec3 force;
-  if (slips || held) {
-    // Eq. 6 with the dynamic coefficient: the force sits at mu_d F_C against the spring and the spring is
-    // truncated to match it (no damping in that step, as in LIGGGHTS).
-    const double len = std::sqrt(dot(s, s));
-    if (len > 0.0) {
-      force = (-dynamic_limit / len) * s;
-      s = (-1.0 / in.stiffness) * force;
-    } else {
-      force = {};
-    }
-    h.sliding = 1;
-  } else {
-    force = -in.stiffness * s - in.damping * v_t; // Eq. 3
-    h.sliding = 0;
-  }
-  h.spring = s;
+  const T spring_force2 = in.stiffness * in.stiffness * dot(s, s);
+  const T static_limit = in.mu_static * in.coulomb_force;
+  const T dynamic_limit = in.mu_dynamic * in.coulomb_force;
+  MaskOf<T> slides = spring_force2 > static_limit * static_limit;
+  if (in.variant == SlipVariant::hold)
+    slides = slides | (is_set(h.sliding) & (spring_force2 > dynamic_limit * dynamic_limit)); // held
+  // Sliding: Eq. 6 with the dynamic coefficient: the force sits at mu_d F_C against the spring and the
+  // spring is truncated to match it (no damping in that step, as in LIGGGHTS); a zero spring gives zero.
+  const T len = sqrt(dot(s, s));
+  const MaskOf<T> stretched = len > 0.0;
+  const Vec3Of<T> slide_force = (-dynamic_limit / len) * s;
+  const Vec3Of<T> truncated = (-1.0 / in.stiffness) * slide_force;
+  // Sticking: Eq. 3.
+  const Vec3Of<T> stick_force = -in.stiffness * s - in.damping * v_t;
+  const Vec3Of<T> force = select(slides, select(stretched, slide_force, Vec3Of<T>{}), stick_force);
+  h.sliding = to_flag(slides);
+  h.spring = select(slides & stretched, truncated, s);
   return force;
 }
 
