@@ -80,7 +80,8 @@ void Simulation::prepare() {
   }
   slot_force_.assign(slots, Vec3{});
   wall_history_.resize(slots);
-  for (auto& h : wall_history_) h.resize(particles_.size());
+  for (auto& h : wall_history_)
+    h.resize(particles_.size());
   list_ = NeighbourList{};
   prepared_ = true;
   rebuild();
@@ -95,7 +96,8 @@ void Simulation::rebuild() {
   for (auto& h : wall_history_) {
     h.resize(particles_.size());
     scratch.resize(h.size());
-    for (std::size_t k = 0; k < h.size(); ++k) scratch[k] = h[new_to_old_[k]];
+    for (std::size_t k = 0; k < h.size(); ++k)
+      scratch[k] = h[new_to_old_[k]];
     h.swap(scratch);
   }
   refresh_wall_masks();
@@ -134,7 +136,8 @@ void Simulation::step() {
   }
   ++steps_;
   time_ = static_cast<double>(steps_) * dt; // no drift from summing dt
-  for (auto& w : walls_) w->move_to(time_);
+  for (auto& w : walls_)
+    w->move_to(time_);
   if (list_.needs_rebuild(p)) rebuild();
   compute_forces(dt);
 #pragma omp parallel for schedule(static)
@@ -155,64 +158,102 @@ void Simulation::compute_forces(double spring_dt) {
     p.force[i] = (-drag * p.mass[i]) * p.velocity[i];
     p.torque[i] = {};
   }
-  // One branch per law here; the loops below are templates over it, so its kernel inlines.
+  // One branch per law here; the wall loop is a template over it, so its kernel inlines; the pair loop calls
+  // the law's evaluator of the chosen instruction set (pair_kernels.hpp).
   visit_contact_model(settings_.model, [&]<class Model>(LawTag<Model>) {
     const PairTable<Model>& table = std::get<PairTable<Model>>(pair_tables_);
-    pair_forces<LawOf<Model>>(table.particles, spring_dt);
+    pair_forces(table.particles.data(), pair_kernels_.evaluate[ContactLaws::index_of<Model>], spring_dt);
     wall_forces<LawOf<Model>>(table.walls, spring_dt);
   });
 }
 
-template <class Law>
-void Simulation::pair_forces(const std::vector<typename Law::Parameters>& table, double dt) {
+void Simulation::pair_forces(const void* table, PairEvaluator evaluate, double dt) {
   Particles& p = particles_;
-  NeighbourList& list = list_;
-  const std::size_t m = materials_.size();
   const Vec3 half = box_.half_length(), full = box_.full_length();
-  const std::size_t slabs = list.slab_count();
+  const std::size_t slabs = list_.slab_count();
+  const PairParticles view{p.velocity.data(), p.angular_velocity.data(), p.radius.data(),
+                           p.mass.data(),     p.material.data(),         materials_.size()};
+  pair_scratch_.resize(static_cast<std::size_t>(omp_get_max_threads()));
   std::size_t touching = 0;
   // Two phases: even slabs, then odd slabs. A slab's rows touch only its own and the next slab's
   // particles, so slabs of one phase never write the same particle, and each particle's sum order is
   // fixed by the list alone (bitwise identical results for any thread count). Static schedule: a thread
   // gets the same block of slabs in both phases, i.e. about the particles it owns in the integration loops
   // (sorted by x), so particle data stays in its core's cache (the measured gain over schedule(dynamic, 1):
-  // bench/RESULTS.md, "Static slab schedule").
+  // bench/RESULTS.md, "Static slab schedule"). Within a slab: compact the touching entries, evaluate them
+  // (W at a time on a SIMD path; contacts are independent there), then sum them in list order
+  // (pair_kernels.hpp).
   for (std::size_t phase = 0; phase < 2; ++phase) {
 #pragma omp parallel for schedule(static) reduction(+ : touching)
     for (std::size_t s = phase; s < slabs; s += 2) {
-      for (std::uint32_t i = list.slab_start[s]; i < list.slab_start[s + 1]; ++i) {
-        const Vec3 xi = p.position[i], vi = p.velocity[i], wi = p.angular_velocity[i];
-        const double ri = p.radius[i], mi = p.mass[i];
-        const std::size_t row_material = p.material[i] * m;
-        Vec3 fi{}, ti{};
-        for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
-          const std::uint32_t j = list.partner[e];
-          const Vec3 d = minimum_image(xi - p.position[j], half, full);
-          const double rj = p.radius[j];
-          const double sum_r = ri + rj;
-          const double dist2 = dot(d, d);
-          ContactHistory& h = list.history[e];
-          if (dist2 >= sum_r * sum_r) {
-            h = ContactHistory{}; // the pair separated: history is dropped
-            continue;
-          }
-          ++touching;
-          const PairKinematics k = pair_kinematics(d, std::sqrt(dist2), ri, rj, mi, p.mass[j], vi, wi,
-                                                   p.velocity[j], p.angular_velocity[j]);
-          const ContactForce c = Law::evaluate(k, table[row_material + p.material[j]], h, dt);
-          const Vec3 lever = cross(k.normal, c.tangential); // torque_i = -r_i n x F_t, torque_j = -r_j n x F_t
-          fi += c.force;
-          ti -= ri * lever;
-          p.force[j] -= c.force;
-          p.torque[j] -= rj * lever;
-        }
-        p.force[i] += fi;
-        p.torque[i] += ti;
-      }
+      PairScratch& scratch = pair_scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+      const PairContacts contacts = compact_touching(s, half, full, scratch);
+      evaluate(contacts, view, list_.history.data(), table, dt);
+      accumulate_slab(s, scratch);
+      touching += contacts.count;
     }
   }
   contact_count_ = touching;
   pair_contact_count_ = touching;
+}
+
+// The slab's touching list entries in list order, with their minimum-image separations; the history of an
+// entry whose pair separated is dropped here.
+PairContacts Simulation::compact_touching(std::size_t s, const Vec3& half, const Vec3& full,
+                                          PairScratch& scratch) {
+  const Particles& p = particles_;
+  NeighbourList& list = list_;
+  const std::uint32_t begin = list.slab_start[s], end = list.slab_start[s + 1];
+  PairContacts c = scratch.reserve(list.row_start[end] - list.row_start[begin]);
+  if (scratch.row_end.size() < end - begin) scratch.row_end.resize(end - begin);
+  std::uint32_t n = 0;
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const Vec3 xi = p.position[i];
+    const double ri = p.radius[i];
+    for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+      const std::uint32_t j = list.partner[e];
+      const Vec3 d = minimum_image(xi - p.position[j], half, full);
+      const double sum_r = ri + p.radius[j];
+      const double dist2 = dot(d, d);
+      if (dist2 >= sum_r * sum_r) {
+        list.history[e] = ContactHistory{}; // the pair separated: history is dropped
+        continue;
+      }
+      scratch.first[n] = i;
+      scratch.second[n] = j;
+      scratch.entry[n] = e;
+      scratch.dx[n] = d.x;
+      scratch.dy[n] = d.y;
+      scratch.dz[n] = d.z;
+      scratch.dist2[n] = dist2;
+      ++n;
+    }
+    scratch.row_end[i - begin] = n;
+  }
+  c.count = n;
+  return c;
+}
+
+// The evaluated contacts of slab s summed into the particles, in the order of the fused loop:
+// fi += f; ti -= r_i lever; force_j -= f; torque_j -= r_j lever per entry, then force_i += fi, torque_i +=
+// ti.
+void Simulation::accumulate_slab(std::size_t s, const PairScratch& scratch) {
+  Particles& p = particles_;
+  const std::uint32_t begin = list_.slab_start[s], end = list_.slab_start[s + 1];
+  std::uint32_t k = 0;
+  for (std::uint32_t i = begin; i < end; ++i) {
+    Vec3 fi{}, ti{};
+    for (const std::uint32_t row_end = scratch.row_end[i - begin]; k < row_end; ++k) {
+      const std::uint32_t j = scratch.second[k];
+      const Vec3 f{scratch.fx[k], scratch.fy[k], scratch.fz[k]};
+      fi += f;
+      ti -= Vec3{scratch.tix[k], scratch.tiy[k], scratch.tiz[k]};
+      p.force[j] -= f;
+      p.torque[j] -= Vec3{scratch.tjx[k], scratch.tjy[k], scratch.tjz[k]};
+    }
+    p.force[i] += fi;
+    p.torque[i] += ti;
+  }
 }
 
 template <class Law>
@@ -259,8 +300,7 @@ void Simulation::wall_forces(const std::vector<typename Law::Parameters>& table,
           k.effective_mass = p.mass[i];     // m_wall = infinity (Eq. 8)
           k.relative_velocity = contact_relative_velocity(p.velocity[i], p.angular_velocity[i], p.radius[i],
                                                           wc.surface_velocity, Vec3{}, 0.0, wc.normal);
-          const ContactForce c =
-              Law::evaluate(k, table[p.material[i] * m + wall.material], h, dt);
+          const ContactForce c = Law::evaluate(k, table[p.material[i] * m + wall.material], h, dt);
           p.force[i] += c.force;
           p.torque[i] -= p.radius[i] * cross(wc.normal, c.tangential);
           block_force[b * slots + s] -= c.force;
@@ -269,7 +309,8 @@ void Simulation::wall_forces(const std::vector<typename Law::Parameters>& table,
     }
     for (std::size_t s = 0; s < slots; ++s) {
       Vec3 sum{};
-      for (std::size_t b = 0; b < blocks; ++b) sum += block_force[b * slots + s];
+      for (std::size_t b = 0; b < blocks; ++b)
+        sum += block_force[b * slots + s];
       slot_force_[base + s] = sum;
     }
     contact_count_ += touching;
@@ -278,7 +319,8 @@ void Simulation::wall_forces(const std::vector<typename Law::Parameters>& table,
 
 Vec3 Simulation::wall_force(std::size_t w) const {
   Vec3 sum{};
-  for (int s = 0; s < walls_[w]->max_contacts(); ++s) sum += wall_slot_force(w, s);
+  for (int s = 0; s < walls_[w]->max_contacts(); ++s)
+    sum += wall_slot_force(w, s);
   return sum;
 }
 
@@ -297,7 +339,8 @@ void Simulation::restore(State s) {
   refresh_wall_masks();
   time_ = s.time;
   steps_ = s.steps;
-  for (auto& w : walls_) w->move_to(time_);
+  for (auto& w : walls_)
+    w->move_to(time_);
   // The saved forces are those of the last step; recomputing them would advance the tangential springs
   // a second time, so they are kept as saved.
 }
@@ -316,10 +359,12 @@ void Simulation::remove_particles(const std::vector<std::uint8_t>& keep) {
   particles_.permute(kept);
   auto compact = [&](auto& v) {
     std::decay_t<decltype(v)> out(kept.size());
-    for (std::size_t k = 0; k < kept.size(); ++k) out[k] = v[kept[k]];
+    for (std::size_t k = 0; k < kept.size(); ++k)
+      out[k] = v[kept[k]];
     v.swap(out);
   };
-  for (auto& h : wall_history_) compact(h);
+  for (auto& h : wall_history_)
+    compact(h);
   refresh_wall_masks();
   // Rebuild the pair list over the survivors, carrying the history of surviving pairs.
   NeighbourList old = std::move(list_);

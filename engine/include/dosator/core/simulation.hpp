@@ -1,9 +1,10 @@
 // The DEM simulation: particles, box, walls, contact law, neighbour list and the velocity-Verlet step.
 // Process code (bed, dosator, measurements) lives outside and drives this class.
 #pragma once
-#include "dosator/core/box.hpp"
 #include "dosator/contact/laws.hpp"
+#include "dosator/core/box.hpp"
 #include "dosator/core/neighbour_list.hpp"
+#include "dosator/core/pair_kernels.hpp"
 #include "dosator/core/particles.hpp"
 #include "dosator/core/walls.hpp"
 
@@ -25,8 +26,8 @@ struct SimulationSettings {
   // Linear drag a = -drag_rate v [1/s]; drag_rate = |g| / v_terminal gives terminal velocity v_terminal
   // (the bed settling of thesis 2.4.1). 0 = no drag.
   double drag_rate = 0.0;
-  double skin = 0.0;         // Verlet skin [m]; 0 picks default_skin() (neighbour_list.hpp)
-  int threads = 0;           // 0 = OpenMP default
+  double skin = 0.0; // Verlet skin [m]; 0 picks default_skin() (neighbour_list.hpp)
+  int threads = 0;   // 0 = OpenMP default
 };
 
 class Simulation {
@@ -59,14 +60,20 @@ public:
   void prepare();
   void step();
   void run(long steps) {
-    for (long k = 0; k < steps; ++k) step();
+    for (long k = 0; k < steps; ++k)
+      step();
   }
 
   double time() const { return time_; }
   long step_count() const { return steps_; }
-  std::size_t contact_count() const { return contact_count_; } // touching pairs + wall contacts
+  std::size_t contact_count() const { return contact_count_; }           // touching pairs + wall contacts
   std::size_t pair_contact_count() const { return pair_contact_count_; } // touching pairs alone
-  double kinetic_energy() const; // translational + rotational [J]
+  double kinetic_energy() const;                                         // translational + rotational [J]
+
+  // The pair loop's evaluation path: DOSATOR_SIMD when constructed (pair_path_from_environment), else
+  // what set_pair_path chose; every path gives bitwise the same results.
+  void set_pair_path(PairPath path) { pair_kernels_ = pair_kernels(path); }
+  const PairKernels& pair_loop() const { return pair_kernels_; }
 
   // Pair history as seen from i (zero when not listed); see NeighbourList::find.
   ContactHistory pair_history(std::size_t i, std::size_t j) const;
@@ -95,8 +102,10 @@ private:
   void rebuild();
   // spring_dt: the time over which the tangential springs advance (dt in a step, 0 when only re-evaluating).
   void compute_forces(double spring_dt);
-  template <class Law>
-  void pair_forces(const std::vector<typename Law::Parameters>& table, double dt);
+  // table: the law's pair table (const Law::Parameters*); evaluate: the law's evaluator (pair_kernels.hpp).
+  void pair_forces(const void* table, PairEvaluator evaluate, double dt);
+  PairContacts compact_touching(std::size_t slab, const Vec3& half, const Vec3& full, PairScratch& scratch);
+  void accumulate_slab(std::size_t slab, const PairScratch& scratch);
   template <class Law>
   void wall_forces(const std::vector<typename Law::Parameters>& table, double dt);
 
@@ -112,7 +121,7 @@ private:
   // far particles without touching their history. Derived from wall_history_ (refresh_wall_masks()).
   std::vector<std::vector<std::uint8_t>> wall_touching_;
   void refresh_wall_masks();
-  std::vector<Vec3> slot_force_; // [wall slot]
+  std::vector<Vec3> slot_force_;  // [wall slot]
   std::vector<Vec3> block_force_; // scratch of wall_forces, kept to avoid an allocation per step
   void remove_particles(const std::vector<std::uint8_t>& keep);
   // Mixed constants of every material pair for law Model ([m_i * M + m_j]; walls: m_j = the wall's).
@@ -124,6 +133,8 @@ private:
   void validate_materials() const;
   void mix_pair_tables();
   std::vector<std::uint32_t> new_to_old_;
+  PairKernels pair_kernels_ = pair_kernels(pair_path_from_environment());
+  std::vector<PairScratch> pair_scratch_; // one per OpenMP thread
   bool prepared_ = false;
   double time_ = 0.0;
   long steps_ = 0;
@@ -134,7 +145,8 @@ private:
 template <class Keep>
 void Simulation::remove_particles_if_not(Keep keep) {
   std::vector<std::uint8_t> flags(particles_.size());
-  for (std::size_t i = 0; i < flags.size(); ++i) flags[i] = keep(i) ? 1 : 0;
+  for (std::size_t i = 0; i < flags.size(); ++i)
+    flags[i] = keep(i) ? 1 : 0;
   remove_particles(flags);
 }
 

@@ -1,0 +1,138 @@
+#include "dosator/core/pair_kernels.hpp"
+
+#include "dosator/error.hpp"
+#include "pair_evaluate.hpp"
+
+#include <cstdlib>
+#include <string_view>
+
+namespace dosator {
+
+// The per-instruction-set units (compiled with their own -m flags, engine/CMakeLists.txt); each returns
+// pair_detail::lane_evaluators<its lane type>().
+#ifdef DOSATOR_PAIR_SSE2
+std::array<PairEvaluator, ContactLaws::size> pair_evaluators_sse2();
+#endif
+#ifdef DOSATOR_PAIR_AVX2
+std::array<PairEvaluator, ContactLaws::size> pair_evaluators_avx2();
+#endif
+#ifdef DOSATOR_PAIR_AVX512
+std::array<PairEvaluator, ContactLaws::size> pair_evaluators_avx512();
+#endif
+
+namespace {
+
+bool cpu_runs(PairPath path) {
+  switch (path) {
+  case PairPath::scalar:
+    return true;
+#ifdef DOSATOR_PAIR_SSE2
+  case PairPath::sse2:
+    return __builtin_cpu_supports("sse2");
+#endif
+#ifdef DOSATOR_PAIR_AVX2
+  case PairPath::avx2:
+    return __builtin_cpu_supports("avx2");
+#endif
+#ifdef DOSATOR_PAIR_AVX512
+  case PairPath::avx512:
+    return __builtin_cpu_supports("avx512f");
+#endif
+  default:
+    return false; // not built for this target
+  }
+}
+
+std::array<PairEvaluator, ContactLaws::size> evaluators(PairPath path) {
+  switch (path) {
+#ifdef DOSATOR_PAIR_SSE2
+  case PairPath::sse2:
+    return pair_evaluators_sse2();
+#endif
+#ifdef DOSATOR_PAIR_AVX2
+  case PairPath::avx2:
+    return pair_evaluators_avx2();
+#endif
+#ifdef DOSATOR_PAIR_AVX512
+  case PairPath::avx512:
+    return pair_evaluators_avx512();
+#endif
+  default:
+    return pair_detail::lane_evaluators<double>();
+  }
+}
+
+int lanes_of(PairPath path) {
+  switch (path) {
+  case PairPath::sse2:
+    return 2;
+  case PairPath::avx2:
+    return 4;
+  case PairPath::avx512:
+    return 8;
+  default:
+    return 1;
+  }
+}
+
+} // namespace
+
+std::vector<PairPath> available_pair_paths() {
+  std::vector<PairPath> paths;
+  for (PairPath p : {PairPath::scalar, PairPath::sse2, PairPath::avx2, PairPath::avx512})
+    if (cpu_runs(p)) paths.push_back(p);
+  return paths;
+}
+
+PairKernels pair_kernels(PairPath path) {
+  const std::vector<PairPath> paths = available_pair_paths();
+  PairPath chosen = PairPath::scalar;
+  for (PairPath p : paths)
+    if (path == PairPath::best || static_cast<int>(p) <= static_cast<int>(path)) chosen = p;
+  PairKernels k;
+  k.path = chosen;
+  k.lanes = lanes_of(chosen);
+  k.evaluate = evaluators(chosen);
+  const auto scalar = pair_detail::lane_evaluators<double>();
+  for (std::size_t law = 0; law < k.evaluate.size(); ++law)
+    if (k.evaluate[law] == nullptr) k.evaluate[law] = scalar[law];
+  return k;
+}
+
+std::string PairKernels::description() const {
+  switch (path) {
+  case PairPath::sse2:
+    return "SSE2, 2 lanes";
+  case PairPath::avx2:
+    return "AVX2, 4 lanes";
+  case PairPath::avx512:
+    return "AVX-512, 8 lanes";
+  default:
+    return "scalar";
+  }
+}
+
+PairPath pair_path_from_environment() {
+  const char* value = std::getenv("DOSATOR_SIMD");
+  if (value == nullptr) return PairPath::best;
+  const std::string_view v(value);
+  if (v.empty() || v == "on" || v == "auto") return PairPath::best;
+  if (v == "off" || v == "scalar") return PairPath::scalar;
+  if (v == "sse2") return PairPath::sse2;
+  if (v == "avx2") return PairPath::avx2;
+  if (v == "avx512") return PairPath::avx512;
+  throw InputError("environment: DOSATOR_SIMD = '" + std::string(v) +
+                   "': must be one of on, off, auto, scalar, sse2, avx2, avx512");
+}
+
+PairContacts PairScratch::reserve(std::size_t n) {
+  for (auto* v : {&first, &second, &entry})
+    if (v->size() < n) v->resize(n);
+  for (auto* v : {&dx, &dy, &dz, &dist2, &fx, &fy, &fz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz})
+    if (v->size() < n) v->resize(n);
+  return {0,          first.data(), second.data(), entry.data(), dx.data(), dy.data(),
+          dz.data(),  dist2.data(), fx.data(),     fy.data(),    fz.data(), tix.data(),
+          tiy.data(), tiz.data(),   tjx.data(),    tjy.data(),   tjz.data()};
+}
+
+} // namespace dosator
