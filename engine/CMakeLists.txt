@@ -25,6 +25,16 @@ target_include_directories(dosator_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT
 target_compile_features(dosator_core PUBLIC cxx_std_20)
 target_link_libraries(dosator_core PUBLIC OpenMP::OpenMP_CXX dosator_fp PRIVATE dosator_warnings)
 
+# The SIMD pair loop (engine/src/core/pair_{sse2,avx2,avx512}.cpp, ARCHITECTURE.md): each unit is compiled
+# for its instruction set alone and runs only where the CPU has it (runtime dispatch, pair_kernels.cpp).
+# -ffp-contract=off (dosator_fp) holds for them too, so the FMA units AVX2/AVX-512 bring never fuse a
+# product into a sum: every path gives the scalar path's bits. Other processors run the scalar path.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set_source_files_properties(src/core/pair_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(src/core/pair_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
+  target_compile_definitions(dosator_core PRIVATE DOSATOR_PAIR_SSE2 DOSATOR_PAIR_AVX2 DOSATOR_PAIR_AVX512)
+endif()
+
 add_library(dosator_io STATIC ${DOSATOR_IO_SOURCES})
 target_link_libraries(dosator_io PUBLIC dosator_core PkgConfig::TOMLPP PRIVATE dosator_warnings HDF5::HDF5)
 

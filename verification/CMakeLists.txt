@@ -19,3 +19,7 @@ add_executable(verification_tests tests/test_verification.cpp)
 target_link_libraries(verification_tests PRIVATE dosator_verification GTest::gtest_main dosator_warnings)
 gtest_discover_tests(verification_tests TEST_PREFIX "verification." PROPERTIES LABELS verification
                      DISCOVERY_TIMEOUT 60)
+# The same cases on the scalar pair loop (DOSATOR_SIMD=off; the line above runs the widest SIMD path the
+# CPU has): both paths of the engine stay under the gate.
+gtest_discover_tests(verification_tests TEST_PREFIX "verification.scalar." PROPERTIES LABELS verification
+                     ENVIRONMENT DOSATOR_SIMD=off DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,229 @@
+// The SIMD pair loop (pair_kernels.hpp) against the scalar one: every instruction set this CPU runs must
+// give bitwise the forces, torques, motion and contact histories of the scalar path, step after step and
+// across neighbour-list rebuilds. Both paths run the same ContactLaw template, and IEEE +, -, *, / and sqrt
+// are correctly rounded in every unit, so any difference is a bug (an operation reordered, a select that
+// does not reproduce its branch, a lane mixed up), not rounding: the comparison is exact. The runs are
+// set up so that the lanes meet every branch of the kernels, and the test checks that they did.
+#include "dosator/contact/contact_law.hpp"
+#include "dosator/core/simulation.hpp"
+#include "dosator/error.hpp"
+#include "dosator/process/packing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+using namespace dosator;
+
+namespace {
+
+std::uint64_t bits(double x) {
+  return std::bit_cast<std::uint64_t>(x);
+}
+
+// Number of doubles of `a` and `b` whose bits differ (0 = identical).
+std::size_t differing(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  std::size_t n = a.size() == b.size() ? 0 : 1;
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
+    for (int c = 0; c < 3; ++c)
+      n += bits(a[k][c]) != bits(b[k][c]) ? 1 : 0;
+  return n;
+}
+std::size_t differing(const std::vector<ContactHistory>& a, const std::vector<ContactHistory>& b) {
+  std::size_t n = a.size() == b.size() ? 0 : 1;
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) {
+    for (int c = 0; c < 3; ++c)
+      n += bits(a[k].spring[c]) != bits(b[k].spring[c]) ? 1 : 0;
+    n += bits(a[k].delta_max) != bits(b[k].delta_max) ? 1 : 0;
+    n += a[k].sliding != b[k].sliding ? 1 : 0;
+  }
+  return n;
+}
+
+// Two materials (so that some batches mix pair constants) chosen so that the branches are frequent:
+// a shallow plastic limit, strong cohesion, low friction, the `hold` slip variant on request.
+std::vector<Material> materials(SlipVariant variant) {
+  Material a, b;
+  a.luding.phi_f = 0.002; // plastic limit ~2e-3 R_eff: reached by the packing's larger overlaps
+  a.luding.kc = 80.0;
+  a.luding.mu_s = 0.3;
+  a.luding.mu_d = 0.1;
+  a.luding.slip_variant = variant;
+  b.luding = a.luding;
+  b.luding.k1 = 150.0;
+  b.luding.kc = 40.0;
+  a.hertz.friction = 0.2;
+  b.hertz = a.hertz;
+  b.hertz.youngs_modulus = 40e6;
+  b.hertz.friction = 0.05;
+  b.density = 1800.0;
+  return {a, b};
+}
+
+// A dense random packing of 3,000 spheres (thesis PSD) in a periodic box, random materials, velocities
+// of ~1 m/s and spins of ~1e4 rad/s: contacts load, unload, slide and separate within a few hundred steps,
+// and the list is rebuilt several times.
+std::unique_ptr<Simulation> packed(ContactModelKind model, SlipVariant variant, PairPath path) {
+  static Box box;
+  static const Particles packing = dense_random_packing(3000, thesis_size_distribution(), 0.6, 7, box);
+  SimulationSettings s;
+  s.model = model;
+  s.dt = 5e-8;
+  s.gravity = {0, 0, 0};
+  auto sim = std::make_unique<Simulation>(box, s, materials(variant));
+  sim->set_pair_path(path);
+  Random rng(11);
+  auto r = [&] { return 2.0 * rng.uniform() - 1.0; };
+  Particles& p = sim->particles();
+  for (std::size_t k = 0; k < packing.size(); ++k) {
+    const auto m = static_cast<std::uint16_t>(rng.uniform() < 0.3 ? 1 : 0);
+    p.add(packing.position[k], packing.radius[k], m == 1 ? 1800.0 : 1539.0, m, {r(), r(), r()},
+          {1e4 * r(), 1e4 * r(), 1e4 * r()});
+  }
+  sim->prepare();
+  return sim;
+}
+
+struct Branches {
+  std::size_t sliding = 0, plastic = 0, cohesive = 0, fresh = 0, separated = 0;
+};
+
+// How many listed contacts of `sim` are sliding, beyond the plastic limit (delta_max >= delta*_max), on
+// the cohesive line (Luding: the elastic part of the normal force is -kc delta, recomputed with the
+// kernel on a copy of the history).
+void count_branches(const Simulation& sim, Branches& b) {
+  const Particles& p = sim.particles();
+  const NeighbourList& list = sim.neighbour_list();
+  const auto& mats = sim.materials();
+  for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
+    for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+      const ContactHistory& h = list.history[e];
+      const std::uint32_t j = list.partner[e];
+      b.sliding += h.sliding;
+      if (sim.settings().model != ContactModelKind::luding) continue;
+      const LudingPairParameters pp =
+          LudingModel::mix(mats[p.material[i]].luding, mats[p.material[j]].luding, false, 1539.0);
+      const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+      if (h.delta_max > 0.0 && h.delta_max >= pp.plastic_limit_factor * r_eff) ++b.plastic;
+      const Vec3 d =
+          minimum_image(p.position[i] - p.position[j], sim.box().half_length(), sim.box().full_length());
+      const double dist = norm(d);
+      if (dist >= p.radius[i] + p.radius[j]) continue;
+      PairKinematics k = pair_kinematics(d, dist, p.radius[i], p.radius[j], p.mass[i], p.mass[j], Vec3{},
+                                         Vec3{}, Vec3{}, Vec3{});
+      ContactHistory copy = h;
+      TangentialInput t{};
+      // v_n = 0: the elastic part plus f0. 1e-9 relative: f0 added and subtracted again (two roundings),
+      // far below the distance of any other branch's force from the cohesive line.
+      const double elastic = LudingNormal::evaluate(k, 0.0, pp, copy, t) - pp.f0;
+      if (std::fabs(elastic + pp.kc * k.overlap) <= 1e-9 * pp.kc * k.overlap) ++b.cohesive;
+    }
+}
+
+void expect_same_run(ContactModelKind model, SlipVariant variant, PairPath path) {
+  auto scalar = packed(model, variant, PairPath::scalar);
+  auto simd = packed(model, variant, path);
+  ASSERT_EQ(scalar->pair_loop().path, PairPath::scalar);
+  ASSERT_EQ(simd->pair_loop().path, path);
+  const std::string what = std::string(to_string(model)) + " on " + simd->pair_loop().description();
+  Branches seen;
+  const long builds0 = scalar->neighbour_list().builds;
+  std::size_t touching_before = scalar->pair_contact_count();
+  std::vector<ContactHistory> before;
+  long builds_before = 0;
+  for (int step = 1; step <= 300; ++step) {
+    if (step % 25 == 0) {
+      before = scalar->neighbour_list().history;
+      builds_before = scalar->neighbour_list().builds;
+    }
+    scalar->step();
+    simd->step();
+    if (step % 25 != 0) continue;
+    // Contacts that entered this step's evaluation with a zero stored spring (new contacts).
+    if (scalar->neighbour_list().builds == builds_before)
+      for (std::size_t e = 0; e < before.size(); ++e)
+        if (before[e].spring == Vec3{} && !(scalar->neighbour_list().history[e].spring == Vec3{}))
+          ++seen.fresh;
+    const Particles &a = scalar->particles(), &b = simd->particles();
+    ASSERT_EQ(differing(a.force, b.force), 0u) << what << ", step " << step;
+    ASSERT_EQ(differing(a.torque, b.torque), 0u) << what << ", step " << step;
+    ASSERT_EQ(differing(a.position, b.position), 0u) << what << ", step " << step;
+    ASSERT_EQ(differing(a.angular_velocity, b.angular_velocity), 0u) << what << ", step " << step;
+    ASSERT_EQ(differing(scalar->neighbour_list().history, simd->neighbour_list().history), 0u)
+        << what << ", step " << step;
+    ASSERT_EQ(scalar->pair_contact_count(), simd->pair_contact_count()) << what;
+    count_branches(*scalar, seen);
+    const std::size_t touching = scalar->pair_contact_count();
+    seen.separated += touching < touching_before ? touching_before - touching : 0;
+    touching_before = touching;
+  }
+  // The lanes met the edge cases (otherwise the comparison above would prove less than it claims).
+  EXPECT_GE(scalar->neighbour_list().builds - builds0, 2) << what << ": rebuilds";
+  EXPECT_GT(seen.sliding, 0u) << what;
+  EXPECT_GT(seen.separated, 0u) << what;
+  if (model == ContactModelKind::luding) {
+    EXPECT_GT(seen.plastic, 0u) << what;
+    EXPECT_GT(seen.cohesive, 0u) << what;
+  }
+  EXPECT_GT(seen.fresh, 0u) << what;
+}
+
+std::vector<PairPath> simd_paths() {
+  std::vector<PairPath> paths;
+  for (PairPath p : available_pair_paths())
+    if (p != PairPath::scalar) paths.push_back(p);
+  return paths;
+}
+
+} // namespace
+
+TEST(SimdPairLoop, LudingIsBitwiseTheScalarLoop) {
+  if (simd_paths().empty()) GTEST_SKIP() << "this build and CPU have no SIMD pair loop";
+  for (PairPath path : simd_paths())
+    expect_same_run(ContactModelKind::luding, SlipVariant::liggghts, path);
+}
+
+TEST(SimdPairLoop, LudingHoldVariantIsBitwiseTheScalarLoop) {
+  if (simd_paths().empty()) GTEST_SKIP() << "this build and CPU have no SIMD pair loop";
+  for (PairPath path : simd_paths())
+    expect_same_run(ContactModelKind::luding, SlipVariant::hold, path);
+}
+
+TEST(SimdPairLoop, HertzIsBitwiseTheScalarLoop) {
+  if (simd_paths().empty()) GTEST_SKIP() << "this build and CPU have no SIMD pair loop";
+  for (PairPath path : simd_paths())
+    expect_same_run(ContactModelKind::hertz, SlipVariant::liggghts, path);
+}
+
+// The path falls back to what the CPU runs, and DOSATOR_SIMD names a path or is rejected by name.
+TEST(SimdPairLoop, PathChoiceAndEnvironment) {
+  const std::vector<PairPath> paths = available_pair_paths();
+  ASSERT_FALSE(paths.empty());
+  EXPECT_EQ(paths.front(), PairPath::scalar);
+  EXPECT_EQ(pair_kernels(PairPath::best).path, paths.back());
+  EXPECT_EQ(pair_kernels(PairPath::scalar).description(), "scalar");
+  for (PairPath p : paths)
+    EXPECT_EQ(pair_kernels(p).path, p);
+  ::setenv("DOSATOR_SIMD", "off", 1);
+  EXPECT_EQ(pair_path_from_environment(), PairPath::scalar);
+  ::setenv("DOSATOR_SIMD", "on", 1);
+  EXPECT_EQ(pair_path_from_environment(), PairPath::best);
+  ::setenv("DOSATOR_SIMD", "avx2", 1);
+  EXPECT_EQ(pair_path_from_environment(), PairPath::avx2);
+  ::setenv("DOSATOR_SIMD", "fast", 1);
+  try {
+    (void)pair_path_from_environment();
+    ADD_FAILURE() << "DOSATOR_SIMD=fast was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("DOSATOR_SIMD = 'fast'"), std::string::npos) << e.what();
+  }
+  ::unsetenv("DOSATOR_SIMD");
+}
