@@ -28,9 +28,11 @@ target_compile_options(dosator_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
                        -Wno-sign-conversion -Wnon-virtual-dtor)
 # Bitwise reproducibility across thread counts and builds of the same source: no value-changing
 # floating-point optimisations. FMA contraction is kept off so that the kernels give the same bits
-# whether or not the compiler decides to fuse (portable builds and -march=native agree).
+# whether or not the compiler decides to fuse (portable builds and -march=native agree). -fno-math-errno
+# changes no value (it only stops sqrt setting errno for negative input), so sqrt is one instruction the
+# compiler may move, vectorise or drop when its result is unused (both sides of a select).
 add_library(dosator_fp INTERFACE)
-target_compile_options(dosator_fp INTERFACE -ffp-contract=off -fno-fast-math)
+target_compile_options(dosator_fp INTERFACE -ffp-contract=off -fno-fast-math -fno-math-errno)
 if(DOSATOR_NATIVE)
   target_compile_options(dosator_fp INTERFACE -march=native)
 endif()

@@ -18,8 +18,8 @@ struct ContactLaw {
 
   // T = double: one contact (the public API); T = Lanes: W contacts of the SIMD pair loop, the same code.
   template <class T>
-  static ContactForceOf<T> evaluate(const PairKinematicsOf<T>& k, const Parameters& p, ContactHistoryOf<T>& h,
-                                    double dt) {
+  DOSATOR_KERNEL static ContactForceOf<T> evaluate(const PairKinematicsOf<T>& k, const Parameters& p,
+                                                   ContactHistoryOf<T>& h, double dt) {
     const Vec3Of<T>& n = k.normal;
     const T v_n = dot(k.relative_velocity, n);
     const Vec3Of<T> v_t = k.relative_velocity - v_n * n;

@@ -55,8 +55,8 @@ struct HertzNormal {
   using Parameters = HertzPairParameters;
   // Returns the normal force and fills the tangential inputs that depend on the normal state.
   template <class T>
-  static T evaluate(const PairKinematicsOf<T>& k, T normal_velocity, const Parameters& p,
-                    ContactHistoryOf<T>& /*history*/, TangentialInputOf<T>& tangential) {
+  DOSATOR_KERNEL static T evaluate(const PairKinematicsOf<T>& k, T normal_velocity, const Parameters& p,
+                                   ContactHistoryOf<T>& /*history*/, TangentialInputOf<T>& tangential) {
     using lane::abs, lane::sqrt;
     const T sqrt_rd = sqrt(k.effective_radius * k.overlap);
     const T spring = (4.0 / 3.0) * p.youngs_eff * sqrt_rd * k.overlap; // k_n delta_n, Eq. 11

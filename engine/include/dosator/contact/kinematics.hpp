@@ -46,9 +46,9 @@ using ContactForce = ContactForceOf<double>;
 // Relative velocity of i's contact point with respect to j's for lever arms a_i, a_j (the radii):
 // v_i - v_j - (a_i w_i + a_j w_j) x n, with n from j to i. For a wall a_j = 0 and v_j the wall velocity.
 template <class T>
-Vec3Of<T> contact_relative_velocity_of(const Vec3Of<T>& v_i, const Vec3Of<T>& w_i, T a_i,
-                                       const Vec3Of<T>& v_j, const Vec3Of<T>& w_j, T a_j,
-                                       const Vec3Of<T>& n) {
+DOSATOR_KERNEL Vec3Of<T> contact_relative_velocity_of(const Vec3Of<T>& v_i, const Vec3Of<T>& w_i, T a_i,
+                                                      const Vec3Of<T>& v_j, const Vec3Of<T>& w_j, T a_j,
+                                                      const Vec3Of<T>& n) {
   return v_i - v_j - cross(a_i * w_i + a_j * w_j, n);
 }
 inline Vec3 contact_relative_velocity(const Vec3& v_i, const Vec3& w_i, double a_i, const Vec3& v_j,
@@ -59,9 +59,9 @@ inline Vec3 contact_relative_velocity(const Vec3& v_i, const Vec3& w_i, double a
 // Kinematics of particle i against particle j from their separation d = x_i - x_j (minimum image) and its
 // length dist (Eq. 2, 7, 8): the one definition the pair loop and the benchmarks use.
 template <class T>
-PairKinematicsOf<T> pair_kinematics_of(const Vec3Of<T>& d, T dist, T r_i, T r_j, T m_i, T m_j,
-                                       const Vec3Of<T>& v_i, const Vec3Of<T>& w_i, const Vec3Of<T>& v_j,
-                                       const Vec3Of<T>& w_j) {
+DOSATOR_KERNEL PairKinematicsOf<T> pair_kinematics_of(const Vec3Of<T>& d, T dist, T r_i, T r_j, T m_i, T m_j,
+                                                      const Vec3Of<T>& v_i, const Vec3Of<T>& w_i,
+                                                      const Vec3Of<T>& v_j, const Vec3Of<T>& w_j) {
   PairKinematicsOf<T> k;
   k.normal = (1.0 / dist) * d;
   k.overlap = (r_i + r_j) - dist;

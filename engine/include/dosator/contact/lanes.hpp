@@ -14,6 +14,10 @@
 #include <cstdint>
 #include <limits>
 
+// The kernels' templates are always inlined into the loop that calls them: passing lanes by value to an
+// out-of-line function goes through memory (and GCC declines to inline the larger ones by itself).
+#define DOSATOR_KERNEL [[gnu::always_inline]] inline
+
 namespace dosator {
 
 // The scalar lane (T = double): a mask is a bool. The helpers have the exact semantics of the branchy
@@ -51,10 +55,12 @@ inline std::uint8_t to_flag(bool m) {
 // linkage defined by the translation unit compiled for one instruction set, so every function instantiated
 // over it has internal linkage: no inline function compiled for AVX-512 can be picked by the linker for the
 // baseline build (the one-definition hazard of per-target compilation). Tag::sqrt(V) is that unit's
-// vector square root (GCC vectors have no generic one).
+// vector square root (GCC vectors have no generic one); the pair loop also takes its gathers from Tag
+// (engine/src/core/pair_evaluate.hpp).
 template <class V, class Tag>
 struct Lanes {
   using Vector = V;
+  using Target = Tag;
   using Bits = decltype(V{} < V{}); // the comparison result: an integer vector, all ones where true
   static constexpr int width = static_cast<int>(sizeof(V) / sizeof(double));
 

@@ -53,8 +53,8 @@ struct LudingNormal {
   // Branches on the overlap are selects (lanes.hpp); branches on the pair constants alone are the same for
   // every lane and stay branches.
   template <class T>
-  static T evaluate(const PairKinematicsOf<T>& k, T normal_velocity, const Parameters& p,
-                    ContactHistoryOf<T>& h, TangentialInputOf<T>& tangential) {
+  DOSATOR_KERNEL static T evaluate(const PairKinematicsOf<T>& k, T normal_velocity, const Parameters& p,
+                                   ContactHistoryOf<T>& h, TangentialInputOf<T>& tangential) {
     using lane::abs, lane::max, lane::min, lane::select, lane::sqrt;
     const T delta = k.overlap;
     const T plastic_limit = p.plastic_limit_factor * k.effective_radius; // delta*_max, Eq. 17

@@ -21,8 +21,8 @@ using TangentialInput = TangentialInputOf<double>;
 // as LIGGGHTS does), applies the Coulomb limit and returns the tangential force on i. Branches are
 // selects (lanes.hpp): each value below is what the branch that selects it computes.
 template <class T>
-Vec3Of<T> coulomb_spring(ContactHistoryOf<T>& h, const Vec3Of<T>& n, const Vec3Of<T>& v_t, double dt,
-                         const TangentialInputOf<T>& in) {
+DOSATOR_KERNEL Vec3Of<T> coulomb_spring(ContactHistoryOf<T>& h, const Vec3Of<T>& n, const Vec3Of<T>& v_t,
+                                        double dt, const TangentialInputOf<T>& in) {
   using lane::is_set, lane::select, lane::sqrt, lane::to_flag;
   // Rotate the stored spring into the plane normal to n. Rescaling to the old length keeps the stored
   // elastic energy when the contact plane turns (rigid-body rotation of the pair must not load it).
