@@ -1,177 +1,155 @@
-// The evaluation step of the pair loop (pair_kernels.hpp) as one template over the lane type T: T = double
-// in pair_kernels.cpp, T = Lanes<V, Tag> in the per-instruction-set units pair_sse2.cpp, pair_avx2.cpp and
-// pair_avx512.cpp. Gathers the partners' data into lanes, runs the contact law (ContactLaw::evaluate<T>,
-// the code the scalar API runs) and scatters forces and history back, lane by lane.
+// The evaluation step of the pair loop (pair_kernels.hpp) as one template over the lane type
+// T = Lanes<V, Tag>, instantiated in the per-instruction-set units pair_sse2.cpp, pair_avx2.cpp and
+// pair_avx512.cpp. Loads W compacted contacts as whole vectors, gathers the particles' data and the
+// histories into lanes, runs the contact law (ContactLaw::evaluate<T>, the code the scalar API runs) and
+// stores forces and histories back.
 // Private to dosator_core. A unit compiled for one instruction set must instantiate nothing over double
 // alone: such an inline function could be picked by the linker for the baseline code (see lanes.hpp).
+//
+// The unit's Tag provides, besides sqrt (lanes.hpp):
+//   Index                              W uint32 in one GCC vector;
+//   V gather(const double* b, Index i) lane w = b[i[w]];
+//   void scatter(double* b, Index i, V v)  b[i[w]] = v[w] (lanes that repeat an index write equal values).
 #pragma once
 #include "dosator/contact/contact_law.hpp"
 #include "dosator/contact/lanes.hpp"
 #include "dosator/core/pair_kernels.hpp"
 
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 namespace dosator::pair_detail {
 
+// The history is gathered as doubles at these offsets (in doubles) of a 5-double record: the spring,
+// delta_max, and the 8 bytes that begin with the `sliding` flag (its low byte; the rest is padding).
+static_assert(sizeof(Vec3) == 3 * sizeof(double));
+static_assert(sizeof(ContactHistory) == 5 * sizeof(double));
+static_assert(offsetof(ContactHistory, delta_max) == 3 * sizeof(double));
+static_assert(offsetof(ContactHistory, sliding) == 4 * sizeof(double));
+inline constexpr std::uint32_t history_stride = 5;
+
 template <class T>
-constexpr int width() {
-  if constexpr (std::is_same_v<T, double>)
-    return 1;
-  else
-    return T::width;
+using IndexOf = typename T::Target::Index;
+
+template <class T>
+T load(const double* p) {
+  typename T::Vector v;
+  std::memcpy(&v, p, sizeof(v));
+  return T(v);
+}
+template <class T>
+void store(double* p, const T& t) {
+  std::memcpy(p, &t.v, sizeof(t.v));
+}
+template <class T>
+IndexOf<T> load_index(const std::uint32_t* p) {
+  IndexOf<T> v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
 }
 
+// The Vec3 array `base` at the particles index3 / 3 (index3 = 3 x particle index).
 template <class T>
-using Index = std::array<std::uint32_t, static_cast<std::size_t>(width<T>())>;
-
-// base[index[w]] in lane w.
-template <class T>
-T gather(const double* base, const Index<T>& index) {
-  if constexpr (std::is_same_v<T, double>) {
-    return base[index[0]];
-  } else {
-    T t;
-    for (int w = 0; w < width<T>(); ++w)
-      t.v[w] = base[index[static_cast<std::size_t>(w)]];
-    return t;
-  }
-}
-
-template <class T>
-Vec3Of<T> gather(const Vec3* base, const Index<T>& index) {
-  if constexpr (std::is_same_v<T, double>) {
-    return base[index[0]];
-  } else {
-    Vec3Of<T> t;
-    for (int w = 0; w < width<T>(); ++w) {
-      const Vec3& a = base[index[static_cast<std::size_t>(w)]];
-      t.x.v[w] = a.x;
-      t.y.v[w] = a.y;
-      t.z.v[w] = a.z;
-    }
-    return t;
-  }
+Vec3Of<T> gather3(const Vec3* base, const IndexOf<T>& index3) {
+  const double* b = &base->x;
+  return {T(T::Target::gather(b, index3)), T(T::Target::gather(b + 1, index3)),
+          T(T::Target::gather(b + 2, index3))};
 }
 
 template <class T>
-ContactHistoryOf<T> gather_history(const ContactHistory* history, const Index<T>& entry) {
-  if constexpr (std::is_same_v<T, double>) {
-    return history[entry[0]];
-  } else {
-    ContactHistoryOf<T> h;
-    for (int w = 0; w < width<T>(); ++w) {
-      const ContactHistory& a = history[entry[static_cast<std::size_t>(w)]];
-      h.spring.x.v[w] = a.spring.x;
-      h.spring.y.v[w] = a.spring.y;
-      h.spring.z.v[w] = a.spring.z;
-      h.delta_max.v[w] = a.delta_max;
-      h.sliding.bits[w] = a.sliding != 0 ? -1 : 0;
-    }
-    return h;
-  }
+ContactHistoryOf<T> gather_history(const ContactHistory* history, const IndexOf<T>& entry5) {
+  const double* b = &history->spring.x;
+  ContactHistoryOf<T> h;
+  h.spring = gather3<T>(&history->spring, entry5);
+  h.delta_max = T(T::Target::gather(b + 3, entry5));
+  using Bits = typename T::Bits;
+  const Bits flag = std::bit_cast<Bits>(T::Target::gather(b + 4, entry5)) & (Bits{} + 0xff);
+  h.sliding.bits = flag != Bits{};
+  return h;
 }
 
 template <class T>
-double lane_value(const T& t, int w) {
-  if constexpr (std::is_same_v<T, double>)
-    return t;
-  else
-    return t[w];
+void scatter_history(ContactHistory* history, const IndexOf<T>& entry5, const ContactHistoryOf<T>& h) {
+  double* b = &history->spring.x;
+  T::Target::scatter(b, entry5, h.spring.x.v);
+  T::Target::scatter(b + 1, entry5, h.spring.y.v);
+  T::Target::scatter(b + 2, entry5, h.spring.z.v);
+  T::Target::scatter(b + 3, entry5, h.delta_max.v);
+  using Bits = typename T::Bits;
+  // sliding = 1 in the low byte, the padding bytes after it zero.
+  T::Target::scatter(b + 4, entry5, std::bit_cast<typename T::Vector>(h.sliding.bits & (Bits{} + 1)));
 }
 
-inline bool flag_lane(std::uint8_t flag, int /*w*/) {
-  return flag != 0;
-}
-template <class M>
-bool flag_lane(const M& m, int w) {
-  return m.lane(w);
-}
-
-// Lanes whose bit is set in `store` write their force parts and history; the others (padding, or lanes
-// evaluated with another lane's pair constants) are discarded.
-template <class T>
-void scatter(const PairContacts& c, ContactHistory* history, const Index<T>& index, const Index<T>& entry,
-             unsigned store, const ContactForceOf<T>& f, const Vec3Of<T>& ti, const Vec3Of<T>& tj,
-             const ContactHistoryOf<T>& h) {
-  for (int w = 0; w < width<T>(); ++w) {
-    if (((store >> w) & 1u) == 0) continue;
-    const std::size_t k = index[static_cast<std::size_t>(w)];
-    c.fx[k] = lane_value(f.force.x, w);
-    c.fy[k] = lane_value(f.force.y, w);
-    c.fz[k] = lane_value(f.force.z, w);
-    c.tix[k] = lane_value(ti.x, w);
-    c.tiy[k] = lane_value(ti.y, w);
-    c.tiz[k] = lane_value(ti.z, w);
-    c.tjx[k] = lane_value(tj.x, w);
-    c.tjy[k] = lane_value(tj.y, w);
-    c.tjz[k] = lane_value(tj.z, w);
-    ContactHistory& out = history[entry[static_cast<std::size_t>(w)]];
-    out.spring = {lane_value(h.spring.x, w), lane_value(h.spring.y, w), lane_value(h.spring.z, w)};
-    out.delta_max = lane_value(h.delta_max, w);
-    out.sliding = flag_lane(h.sliding, w) ? 1 : 0;
-  }
-}
-
-// The contacts index[0..W) (compacted positions) with one pair table entry: the fused loop's body.
+// The contacts k0 .. k0 + W of `c`: the fused loop's body. Lanes with another pair table entry than lane 0
+// (several materials) are evaluated again with theirs; the kinematics do not depend on it.
 template <class T, class Law>
-void evaluate_lanes(const PairContacts& c, const PairParticles& p, ContactHistory* history,
-                    const typename Law::Parameters& params, double dt, const Index<T>& index,
-                    unsigned store) {
+void evaluate_batch(const PairContacts& c, const PairParticles& p, ContactHistory* history,
+                    const typename Law::Parameters* table, double dt, std::size_t k0) {
   using lane::sqrt;
-  Index<T> i{}, j{}, entry{};
-  for (std::size_t w = 0; w < index.size(); ++w) {
-    i[w] = c.first[index[w]];
-    j[w] = c.second[index[w]];
-    entry[w] = c.entry[index[w]];
+  using Index = IndexOf<T>;
+  const Index i1 = load_index<T>(c.first + k0), j1 = load_index<T>(c.second + k0);
+  const Index i3 = i1 * 3u, j3 = j1 * 3u;
+  const Index e5 = load_index<T>(c.entry + k0) * history_stride;
+  const Vec3Of<T> d{load<T>(c.dx + k0), load<T>(c.dy + k0), load<T>(c.dz + k0)};
+  const T ri(T::Target::gather(p.radius, i1)), rj(T::Target::gather(p.radius, j1));
+  const PairKinematicsOf<T> k = pair_kinematics_of<T>(
+      d, sqrt(dot(d, d)), ri, rj, T(T::Target::gather(p.mass, i1)), T(T::Target::gather(p.mass, j1)),
+      gather3<T>(p.velocity, i3), gather3<T>(p.angular_velocity, i3), gather3<T>(p.velocity, j3),
+      gather3<T>(p.angular_velocity, j3));
+  const ContactHistoryOf<T> h0 = gather_history<T>(history, e5);
+  // One law evaluation per distinct pair table entry of the batch (one in a one-material bed), written
+  // with one call site so that the law inlines.
+  const Index pair = c.pair == nullptr ? Index{} : load_index<T>(c.pair + k0);
+  ContactForceOf<T> f;
+  ContactHistoryOf<T> h;
+  auto done = pair != pair;
+  for (int w = 0; w < T::width; ++w) {
+    if (done[w] != 0) continue;
+    const auto same = pair == pair[w];
+    const typename T::Mask m{__builtin_convertvector(same, typename T::Bits)};
+    ContactHistoryOf<T> hw = h0;
+    const ContactForceOf<T> fw = Law::template evaluate<T>(k, table[pair[w]], hw, dt);
+    f = {select(m, fw.force, f.force), select(m, fw.tangential, f.tangential),
+         select(m, fw.normal_force, f.normal_force)};
+    h = {select(m, hw.spring, h.spring), select(m, hw.delta_max, h.delta_max),
+         (m & hw.sliding) | ((!m) & h.sliding)};
+    done |= same;
   }
-  const Vec3Of<T> d{gather<T>(c.dx, index), gather<T>(c.dy, index), gather<T>(c.dz, index)};
-  const T ri = gather<T>(p.radius, i), rj = gather<T>(p.radius, j);
-  const PairKinematicsOf<T> k =
-      pair_kinematics_of<T>(d, sqrt(gather<T>(c.dist2, index)), ri, rj, gather<T>(p.mass, i),
-                            gather<T>(p.mass, j), gather<T>(p.velocity, i), gather<T>(p.angular_velocity, i),
-                            gather<T>(p.velocity, j), gather<T>(p.angular_velocity, j));
-  ContactHistoryOf<T> h = gather_history<T>(history, entry);
-  const ContactForceOf<T> f = Law::template evaluate<T>(k, params, h, dt);
   const Vec3Of<T> lever = cross(k.normal, f.tangential); // torque_i = -r_i n x F_t, torque_j = -r_j n x F_t
-  scatter<T>(c, history, index, entry, store, f, ri * lever, rj * lever, h);
+  const Vec3Of<T> ti = ri * lever, tj = rj * lever;
+  store(c.fx + k0, f.force.x);
+  store(c.fy + k0, f.force.y);
+  store(c.fz + k0, f.force.z);
+  store(c.tix + k0, ti.x);
+  store(c.tiy + k0, ti.y);
+  store(c.tiz + k0, ti.z);
+  store(c.tjx + k0, tj.x);
+  store(c.tjy + k0, tj.y);
+  store(c.tjz + k0, tj.z);
+  scatter_history<T>(history, e5, h);
 }
 
-// Every contact of `c`, W at a time. The last batch repeats its last contact in the unused lanes. A batch
-// whose lanes need different pair table entries (several materials) runs once per lane, storing that lane.
+// Every contact of `c`, W at a time (the padding fills the last batch).
 template <class T, class Law>
 void evaluate_contacts(const PairContacts& c, const PairParticles& p, ContactHistory* history,
-                       const void* table_ptr, double dt) {
-  const auto* table = static_cast<const typename Law::Parameters*>(table_ptr);
-  constexpr int lanes = width<T>();
-  for (std::size_t k0 = 0; k0 < c.count; k0 += lanes) {
-    const std::size_t valid = c.count - k0 < lanes ? c.count - k0 : lanes;
-    Index<T> index{};
-    std::array<std::size_t, static_cast<std::size_t>(lanes)> pair{};
-    bool uniform = true;
-    for (std::size_t w = 0; w < index.size(); ++w) {
-      index[w] = static_cast<std::uint32_t>(k0 + (w < valid ? w : valid - 1));
-      pair[w] = p.material[c.first[index[w]]] * p.materials + p.material[c.second[index[w]]];
-      uniform = uniform && pair[w] == pair[0];
-    }
-    if (uniform) {
-      evaluate_lanes<T, Law>(c, p, history, table[pair[0]], dt, index, (1u << valid) - 1u);
-    } else {
-      for (std::size_t w = 0; w < valid; ++w)
-        evaluate_lanes<T, Law>(c, p, history, table[pair[w]], dt, index, 1u << w);
-    }
-  }
+                       const void* table, double dt) {
+  static_assert(T::width <= static_cast<int>(pair_padding));
+  const auto* t = static_cast<const typename Law::Parameters*>(table);
+  for (std::size_t k0 = 0; k0 < c.count; k0 += T::width)
+    evaluate_batch<T, Law>(c, p, history, t, dt, k0);
 }
 
 // The evaluators of lane type T: one per law of ContactLaws, nullptr where the law's normal sub-model is not
-// a lane template (pair_kernels() substitutes the scalar one).
+// a lane template (the fused scalar loop runs it).
 template <class T>
 std::array<PairEvaluator, ContactLaws::size> lane_evaluators() {
   std::array<PairEvaluator, ContactLaws::size> out{};
   ContactLaws::for_each([&]<class Model>(LawTag<Model>) {
-    if constexpr (std::is_same_v<T, double> || LaneNormalModel<typename Model::Normal, T>)
+    if constexpr (LaneNormalModel<typename Model::Normal, T>)
       out[ContactLaws::index_of<Model>] = &evaluate_contacts<T, LawOf<Model>>;
   });
   return out;

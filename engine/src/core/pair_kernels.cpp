@@ -1,7 +1,7 @@
 #include "dosator/core/pair_kernels.hpp"
 
+#include "dosator/contact/laws.hpp"
 #include "dosator/error.hpp"
-#include "pair_evaluate.hpp"
 
 #include <cstdlib>
 #include <string_view>
@@ -58,7 +58,7 @@ std::array<PairEvaluator, ContactLaws::size> evaluators(PairPath path) {
     return pair_evaluators_avx512();
 #endif
   default:
-    return pair_detail::lane_evaluators<double>();
+    return {}; // the fused scalar loop
   }
 }
 
@@ -93,9 +93,6 @@ PairKernels pair_kernels(PairPath path) {
   k.path = chosen;
   k.lanes = lanes_of(chosen);
   k.evaluate = evaluators(chosen);
-  const auto scalar = pair_detail::lane_evaluators<double>();
-  for (std::size_t law = 0; law < k.evaluate.size(); ++law)
-    if (k.evaluate[law] == nullptr) k.evaluate[law] = scalar[law];
   return k;
 }
 
@@ -126,12 +123,13 @@ PairPath pair_path_from_environment() {
 }
 
 PairContacts PairScratch::reserve(std::size_t n) {
-  for (auto* v : {&first, &second, &entry})
-    if (v->size() < n) v->resize(n);
-  for (auto* v : {&dx, &dy, &dz, &dist2, &fx, &fy, &fz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz})
-    if (v->size() < n) v->resize(n);
-  return {0,          first.data(), second.data(), entry.data(), dx.data(), dy.data(),
-          dz.data(),  dist2.data(), fx.data(),     fy.data(),    fz.data(), tix.data(),
+  const std::size_t room = n + pair_padding;
+  for (auto* v : {&first, &second, &entry, &pair, &separated})
+    if (v->size() < room) v->resize(room);
+  for (auto* v : {&dx, &dy, &dz, &fx, &fy, &fz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz})
+    if (v->size() < room) v->resize(room);
+  return {0,          first.data(), second.data(), entry.data(), pair.data(), dx.data(),
+          dy.data(),  dz.data(),    fx.data(),     fy.data(),    fz.data(),   tix.data(),
           tiy.data(), tiz.data(),   tjx.data(),    tjy.data(),   tjz.data()};
 }
 

@@ -10,7 +10,14 @@ namespace dosator {
 namespace {
 using Vector = double __attribute__((vector_size(16)));
 struct Target {
+  using Index = std::uint32_t __attribute__((vector_size(8)));
   static Vector sqrt(Vector x) { return _mm_sqrt_pd(x); }
+  // SSE2 has no gathers: two loads.
+  static Vector gather(const double* base, Index i) { return Vector{base[i[0]], base[i[1]]}; }
+  static void scatter(double* base, Index i, Vector v) {
+    base[i[0]] = v[0];
+    base[i[1]] = v[1];
+  }
 };
 using Lane = Lanes<Vector, Target>;
 } // namespace

@@ -159,87 +159,173 @@ void Simulation::compute_forces(double spring_dt) {
     p.torque[i] = {};
   }
   // One branch per law here; the wall loop is a template over it, so its kernel inlines; the pair loop calls
-  // the law's evaluator of the chosen instruction set (pair_kernels.hpp).
+  // the law's evaluator of the chosen instruction set (pair_kernels.hpp), or the fused scalar loop.
   visit_contact_model(settings_.model, [&]<class Model>(LawTag<Model>) {
     const PairTable<Model>& table = std::get<PairTable<Model>>(pair_tables_);
-    pair_forces(table.particles.data(), pair_kernels_.evaluate[ContactLaws::index_of<Model>], spring_dt);
+    const PairEvaluator evaluate = pair_kernels_.evaluate[ContactLaws::index_of<Model>];
+    if (evaluate == nullptr)
+      pair_forces_fused<LawOf<Model>>(table.particles, spring_dt);
+    else
+      pair_forces(table.particles.data(), evaluate, spring_dt);
     wall_forces<LawOf<Model>>(table.walls, spring_dt);
   });
 }
 
-void Simulation::pair_forces(const void* table, PairEvaluator evaluate, double dt) {
+// The scalar path (and a law without lane evaluators): one fused pass per row, the physics inlined.
+template <class Law>
+void Simulation::pair_forces_fused(const std::vector<typename Law::Parameters>& table, double dt) {
   Particles& p = particles_;
+  NeighbourList& list = list_;
+  const std::size_t m = materials_.size();
   const Vec3 half = box_.half_length(), full = box_.full_length();
-  const std::size_t slabs = list_.slab_count();
-  const PairParticles view{p.velocity.data(), p.angular_velocity.data(), p.radius.data(),
-                           p.mass.data(),     p.material.data(),         materials_.size()};
-  pair_scratch_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  const std::size_t slabs = list.slab_count();
   std::size_t touching = 0;
   // Two phases: even slabs, then odd slabs. A slab's rows touch only its own and the next slab's
   // particles, so slabs of one phase never write the same particle, and each particle's sum order is
   // fixed by the list alone (bitwise identical results for any thread count). Static schedule: a thread
   // gets the same block of slabs in both phases, i.e. about the particles it owns in the integration loops
   // (sorted by x), so particle data stays in its core's cache (the measured gain over schedule(dynamic, 1):
-  // bench/RESULTS.md, "Static slab schedule"). Within a slab: compact the touching entries, evaluate them
-  // (W at a time on a SIMD path; contacts are independent there), then sum them in list order
-  // (pair_kernels.hpp).
+  // bench/RESULTS.md, "Static slab schedule").
   for (std::size_t phase = 0; phase < 2; ++phase) {
 #pragma omp parallel for schedule(static) reduction(+ : touching)
     for (std::size_t s = phase; s < slabs; s += 2) {
-      PairScratch& scratch = pair_scratch_[static_cast<std::size_t>(omp_get_thread_num())];
-      const PairContacts contacts = compact_touching(s, half, full, scratch);
-      evaluate(contacts, view, list_.history.data(), table, dt);
-      accumulate_slab(s, scratch);
-      touching += contacts.count;
+      for (std::uint32_t i = list.slab_start[s]; i < list.slab_start[s + 1]; ++i) {
+        const Vec3 xi = p.position[i], vi = p.velocity[i], wi = p.angular_velocity[i];
+        const double ri = p.radius[i], mi = p.mass[i];
+        const std::size_t row_material = p.material[i] * m;
+        Vec3 fi{}, ti{};
+        for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+          const std::uint32_t j = list.partner[e];
+          const Vec3 d = minimum_image(xi - p.position[j], half, full);
+          const double rj = p.radius[j];
+          const double sum_r = ri + rj;
+          const double dist2 = dot(d, d);
+          ContactHistory& h = list.history[e];
+          if (dist2 >= sum_r * sum_r) {
+            h = ContactHistory{}; // the pair separated: history is dropped
+            continue;
+          }
+          ++touching;
+          const PairKinematics k = pair_kinematics(d, std::sqrt(dist2), ri, rj, mi, p.mass[j], vi, wi,
+                                                   p.velocity[j], p.angular_velocity[j]);
+          const ContactForce c = Law::evaluate(k, table[row_material + p.material[j]], h, dt);
+          const Vec3 lever =
+              cross(k.normal, c.tangential); // torque_i = -r_i n x F_t, torque_j = -r_j n x F_t
+          fi += c.force;
+          ti -= ri * lever;
+          p.force[j] -= c.force;
+          p.torque[j] -= rj * lever;
+        }
+        p.force[i] += fi;
+        p.torque[i] += ti;
+      }
     }
   }
   contact_count_ = touching;
   pair_contact_count_ = touching;
 }
 
-// The slab's touching list entries in list order, with their minimum-image separations; the history of an
-// entry whose pair separated is dropped here.
-PairContacts Simulation::compact_touching(std::size_t s, const Vec3& half, const Vec3& full,
-                                          PairScratch& scratch) {
+// The SIMD path: the slab's rows in chunks of about pair_chunk_entries list entries (so that the buffers
+// stay in the first-level cache), each in three passes (pair_kernels.hpp).
+void Simulation::pair_forces(const void* table, PairEvaluator evaluate, double dt) {
+  Particles& p = particles_;
+  const Vec3 half = box_.half_length(), full = box_.full_length();
+  const std::size_t slabs = list_.slab_count();
+  const PairParticles view{p.velocity.data(), p.angular_velocity.data(), p.radius.data(), p.mass.data()};
+  pair_scratch_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  std::size_t touching = 0;
+  // The phases and the schedule of pair_forces_fused; within a chunk: compact the touching entries,
+  // evaluate them (W at a time; contacts are independent there), then sum them in list order, so each
+  // particle's sums run in the fused loop's order.
+  constexpr std::uint32_t pair_chunk_entries = 256;
+  for (std::size_t phase = 0; phase < 2; ++phase) {
+#pragma omp parallel for schedule(static) reduction(+ : touching)
+    for (std::size_t s = phase; s < slabs; s += 2) {
+      PairScratch& scratch = pair_scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+      const std::uint32_t* row_start = list_.row_start.data();
+      for (std::uint32_t begin = list_.slab_start[s], end = begin; begin < list_.slab_start[s + 1];
+           begin = end) {
+        while (end < list_.slab_start[s + 1] && row_start[end] - row_start[begin] < pair_chunk_entries)
+          ++end;
+        const PairContacts contacts = compact_touching(begin, end, half, full, scratch);
+        evaluate(contacts, view, list_.history.data(), table, dt);
+        accumulate_rows(begin, end, scratch);
+        touching += contacts.count;
+      }
+    }
+  }
+  contact_count_ = touching;
+  pair_contact_count_ = touching;
+}
+
+// The touching entries of rows begin .. end in list order, branch-free: every entry is written at the
+// next position and kept by advancing the count; separated entries are collected and their history
+// dropped afterwards. The padding repeats the last contact (pair_kernels.hpp).
+PairContacts Simulation::compact_touching(std::uint32_t begin, std::uint32_t end, const Vec3& half,
+                                          const Vec3& full, PairScratch& scratch) {
   const Particles& p = particles_;
   NeighbourList& list = list_;
-  const std::uint32_t begin = list.slab_start[s], end = list.slab_start[s + 1];
+  const std::size_t m = materials_.size();
   PairContacts c = scratch.reserve(list.row_start[end] - list.row_start[begin]);
   if (scratch.row_end.size() < end - begin) scratch.row_end.resize(end - begin);
   std::uint32_t n = 0;
+  const std::uint32_t first_entry = list.row_start[begin];
+  constexpr std::uint32_t prefetch_ahead = 16;
+  const auto last = static_cast<std::uint32_t>(list.partner.size() - 1);
   for (std::uint32_t i = begin; i < end; ++i) {
     const Vec3 xi = p.position[i];
     const double ri = p.radius[i];
+    const auto row_material = static_cast<std::uint32_t>(p.material[i] * m);
     for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
       const std::uint32_t j = list.partner[e];
+      // Software prefetches (the hardware does not follow the list's indirection): the position of a
+      // partner some entries ahead, and what the evaluation and the sums read and write of this one.
+      const std::uint32_t ahead = list.partner[e + prefetch_ahead < last ? e + prefetch_ahead : last];
+      __builtin_prefetch(&p.position[ahead]);
+      __builtin_prefetch(&p.radius[ahead]);
+      __builtin_prefetch(&list.history[e + prefetch_ahead < last ? e + prefetch_ahead : last], 1);
+      __builtin_prefetch(&p.mass[j]);
+      __builtin_prefetch(&p.velocity[j]);
+      __builtin_prefetch(&p.angular_velocity[j]);
+      __builtin_prefetch(&p.force[j], 1);
+      __builtin_prefetch(&p.torque[j], 1);
       const Vec3 d = minimum_image(xi - p.position[j], half, full);
       const double sum_r = ri + p.radius[j];
       const double dist2 = dot(d, d);
-      if (dist2 >= sum_r * sum_r) {
-        list.history[e] = ContactHistory{}; // the pair separated: history is dropped
-        continue;
-      }
+      const bool touches = !(dist2 >= sum_r * sum_r); // the fused loop's test, NaN included
       scratch.first[n] = i;
       scratch.second[n] = j;
       scratch.entry[n] = e;
+      if (m > 1) scratch.pair[n] = row_material + p.material[j];
       scratch.dx[n] = d.x;
       scratch.dy[n] = d.y;
       scratch.dz[n] = d.z;
-      scratch.dist2[n] = dist2;
-      ++n;
+      scratch.separated[e - first_entry - n] = e; // entries so far minus those kept
+      n += static_cast<std::uint32_t>(touches);
     }
     scratch.row_end[i - begin] = n;
   }
+  const std::uint32_t apart = list.row_start[end] - first_entry - n;
+  for (std::uint32_t a = 0; a < apart; ++a)
+    list.history[scratch.separated[a]] = ContactHistory{}; // the pair separated: history is dropped
+  pad_contacts(scratch, n);
   c.count = n;
+  if (m == 1) c.pair = nullptr; // every contact uses the pair table's one entry
   return c;
 }
 
-// The evaluated contacts of slab s summed into the particles, in the order of the fused loop:
-// fi += f; ti -= r_i lever; force_j -= f; torque_j -= r_j lever per entry, then force_i += fi, torque_i +=
-// ti.
-void Simulation::accumulate_slab(std::size_t s, const PairScratch& scratch) {
+void Simulation::pad_contacts(PairScratch& scratch, std::size_t n) {
+  if (n == 0) return;
+  for (std::size_t k = n; k % pair_padding != 0; ++k) {
+    for (auto* v : {&scratch.first, &scratch.second, &scratch.entry, &scratch.pair})
+      (*v)[k] = (*v)[n - 1];
+    for (auto* v : {&scratch.dx, &scratch.dy, &scratch.dz})
+      (*v)[k] = (*v)[n - 1];
+  }
+}
+
+void Simulation::accumulate_rows(std::uint32_t begin, std::uint32_t end, const PairScratch& scratch) {
   Particles& p = particles_;
-  const std::uint32_t begin = list_.slab_start[s], end = list_.slab_start[s + 1];
   std::uint32_t k = 0;
   for (std::uint32_t i = begin; i < end; ++i) {
     Vec3 fi{}, ti{};

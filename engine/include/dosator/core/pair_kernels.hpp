@@ -18,14 +18,19 @@
 
 namespace dosator {
 
-// One slab's touching contacts in list order, structure of arrays, as an evaluator reads and writes them.
+// A chunk of touching contacts in list order, structure of arrays, as an evaluator reads and writes them.
+// Every array holds `count` contacts and then the last contact repeated up to the next multiple of
+// pair_padding, so that an evaluator loads and stores whole vectors (the repeated lanes compute and
+// write the same values as the contact they copy).
+inline constexpr std::size_t pair_padding = 8; // the widest lane count
 struct PairContacts {
   std::size_t count = 0;
-  const std::uint32_t* first = nullptr;                     // particle i (the row)
-  const std::uint32_t* second = nullptr;                    // particle j (the partner)
-  const std::uint32_t* entry = nullptr;                     // list entry: index of the contact's history
+  const std::uint32_t* first = nullptr;  // particle i (the row)
+  const std::uint32_t* second = nullptr; // particle j (the partner)
+  const std::uint32_t* entry = nullptr;  // list entry: index of the contact's history
+  // pair table index material_i * M + material_j; nullptr: 0 for every contact (one material)
+  const std::uint32_t* pair = nullptr;
   const double *dx = nullptr, *dy = nullptr, *dz = nullptr; // d = x_i - x_j, minimum image
-  const double* dist2 = nullptr;                            // |d|^2
   double *fx = nullptr, *fy = nullptr, *fz = nullptr;       // out: contact force on i
   // out: r_i (n x F_t) and r_j (n x F_t), subtracted from the torques of i and j
   double *tix = nullptr, *tiy = nullptr, *tiz = nullptr;
@@ -38,8 +43,6 @@ struct PairParticles {
   const Vec3* angular_velocity = nullptr;
   const double* radius = nullptr;
   const double* mass = nullptr;
-  const std::uint16_t* material = nullptr;
-  std::size_t materials = 0; // the pair table is [material_i * materials + material_j]
 };
 
 // Evaluates every contact of `contacts` with the pair table `table` (a const Law::Parameters*).
@@ -52,12 +55,14 @@ enum class PairPath { scalar, sse2, avx2, avx512, best };
 struct PairKernels {
   PairPath path = PairPath::scalar;
   int lanes = 1;
-  std::array<PairEvaluator, ContactLaws::size> evaluate{}; // per law, in ContactLaws order
-  std::string description() const;                         // e.g. "AVX-512, 8 lanes"
+  // Per law, in ContactLaws order; nullptr: the law runs the fused scalar loop (the scalar path, and a law
+  // whose normal sub-model is not a lane template on a SIMD path).
+  std::array<PairEvaluator, ContactLaws::size> evaluate{};
+  std::string description() const; // e.g. "AVX-512, 8 lanes"
 };
 
 // The evaluators of `path`, or of the widest path this CPU and build support below it. A law whose normal
-// sub-model is not a lane template (LaneNormalModel) gets the scalar evaluator on every path.
+// sub-model is not a lane template (LaneNormalModel) gets none (the fused scalar loop) on every path.
 PairKernels pair_kernels(PairPath path);
 // The paths this CPU and build run, scalar first.
 std::vector<PairPath> available_pair_paths();
@@ -67,9 +72,9 @@ PairPath pair_path_from_environment();
 
 // Per-thread buffers of the three passes, reused from step to step.
 struct PairScratch {
-  std::vector<std::uint32_t> first, second, entry, row_end;
-  std::vector<double> dx, dy, dz, dist2, fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz;
-  // Room for n contacts; returns the view of the arrays (count 0).
+  std::vector<std::uint32_t> first, second, entry, pair, row_end, separated;
+  std::vector<double> dx, dy, dz, fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz;
+  // Room for n contacts and their padding; returns the view of the arrays (count 0).
   PairContacts reserve(std::size_t n);
 };
 

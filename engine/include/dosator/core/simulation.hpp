@@ -102,10 +102,16 @@ private:
   void rebuild();
   // spring_dt: the time over which the tangential springs advance (dt in a step, 0 when only re-evaluating).
   void compute_forces(double spring_dt);
-  // table: the law's pair table (const Law::Parameters*); evaluate: the law's evaluator (pair_kernels.hpp).
+  // The scalar path: one fused pass over the list.
+  template <class Law>
+  void pair_forces_fused(const std::vector<typename Law::Parameters>& table, double dt);
+  // The SIMD path. table: the law's pair table (const Law::Parameters*); evaluate: the law's evaluator
+  // (pair_kernels.hpp). The three passes over rows begin .. end:
   void pair_forces(const void* table, PairEvaluator evaluate, double dt);
-  PairContacts compact_touching(std::size_t slab, const Vec3& half, const Vec3& full, PairScratch& scratch);
-  void accumulate_slab(std::size_t slab, const PairScratch& scratch);
+  PairContacts compact_touching(std::uint32_t begin, std::uint32_t end, const Vec3& half, const Vec3& full,
+                                PairScratch& scratch);
+  static void pad_contacts(PairScratch& scratch, std::size_t n);
+  void accumulate_rows(std::uint32_t begin, std::uint32_t end, const PairScratch& scratch);
   template <class Law>
   void wall_forces(const std::vector<typename Law::Parameters>& table, double dt);
 
