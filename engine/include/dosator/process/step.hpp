@@ -41,6 +41,7 @@ struct StepResult {
   double seconds = 0; // stepping only (no reading, preparing or writing)
   double particle_steps_per_second = 0;
   std::string bed_model; // the model the bed file names ("" when it names none)
+  std::string pair_loop; // the pair loop's path, e.g. "AVX-512, 8 lanes" (Simulation::pair_loop)
 };
 
 // Reads the bed, steps it c.steps times and, when `out` is not empty, writes the advanced bed there (the same
