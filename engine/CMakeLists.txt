@@ -33,6 +33,13 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set_source_files_properties(src/core/pair_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
   set_source_files_properties(src/core/pair_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
   target_compile_definitions(dosator_core PRIVATE DOSATOR_PAIR_SSE2 DOSATOR_PAIR_AVX2 DOSATOR_PAIR_AVX512)
+  # Those units share no code with the rest: one strong external symbol each (nm, cmake/check_isa_units.cmake).
+  if(CMAKE_NM)
+    add_test(NAME isa_units_link_privately
+             COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:dosator_core>" -P
+                     ${PROJECT_SOURCE_DIR}/cmake/check_isa_units.cmake)
+    set_tests_properties(isa_units_link_privately PROPERTIES LABELS unit)
+  endif()
 endif()
 
 add_library(dosator_io STATIC ${DOSATOR_IO_SOURCES})
