@@ -49,6 +49,11 @@ inline bool is_set(std::uint8_t flag) {
 inline std::uint8_t to_flag(bool m) {
   return m ? 1 : 0;
 }
+// Whether any lane is set: the kernels skip a select's side that no lane takes (for one contact this is
+// the branch of the scalar code), which changes no value.
+inline bool any(bool m) {
+  return m;
+}
 } // namespace lane
 
 // W doubles in one GCC vector (V = double __attribute__((vector_size(8 W)))). Tag is a type with internal
@@ -71,6 +76,12 @@ struct Lanes {
     friend Mask operator!(Mask a) { return {~a.bits}; }
     friend Mask is_set(Mask m) { return m; }
     friend Mask to_flag(Mask m) { return m; }
+    friend bool any(Mask m) {
+      bool set = false;
+      for (int w = 0; w < width; ++w)
+        set = set || m.bits[w] != 0;
+      return set;
+    }
     bool lane(int w) const { return bits[w] != 0; }
   };
 

@@ -55,7 +55,7 @@ struct LudingNormal {
   template <class T>
   DOSATOR_KERNEL static T evaluate(const PairKinematicsOf<T>& k, T normal_velocity, const Parameters& p,
                                    ContactHistoryOf<T>& h, TangentialInputOf<T>& tangential) {
-    using lane::abs, lane::max, lane::min, lane::select, lane::sqrt;
+    using lane::abs, lane::any, lane::max, lane::min, lane::select, lane::sqrt;
     const T delta = k.overlap;
     const T plastic_limit = p.plastic_limit_factor * k.effective_radius; // delta*_max, Eq. 17
     T delta_max = max(h.delta_max, delta);
@@ -77,11 +77,13 @@ struct LudingNormal {
     // On the k2max line (beyond the plastic limit) the line does not depend on delta_max; the cohesive
     // line is reached there only below the intersection, where the root is < delta*_max.
     const MaskOf<T> cohesive = f <= -p.kc * delta;
-    f = select(cohesive, -p.kc * delta, f);
-    if (p.k2max > p.k1) {
-      const T c = 4.0 * (p.k1 + p.kc) * delta * plastic_limit / (p.k2max - p.k1);
-      const T root = min(0.5 * (delta + sqrt(delta * delta + c)), max(delta_max, plastic_limit));
-      delta_max = select(cohesive, root, delta_max);
+    if (any(cohesive)) {
+      f = select(cohesive, -p.kc * delta, f);
+      if (p.k2max > p.k1) {
+        const T c = 4.0 * (p.k1 + p.kc) * delta * plastic_limit / (p.k2max - p.k1);
+        const T root = min(0.5 * (delta + sqrt(delta * delta + c)), max(delta_max, plastic_limit));
+        delta_max = select(cohesive, root, delta_max);
+      }
     }
     h.delta_max = delta_max;
     const T gamma_n = p.damping_factor * sqrt(k.effective_mass);

@@ -23,15 +23,18 @@ using TangentialInput = TangentialInputOf<double>;
 template <class T>
 DOSATOR_KERNEL Vec3Of<T> coulomb_spring(ContactHistoryOf<T>& h, const Vec3Of<T>& n, const Vec3Of<T>& v_t,
                                         double dt, const TangentialInputOf<T>& in) {
-  using lane::is_set, lane::select, lane::sqrt, lane::to_flag;
+  using lane::any, lane::is_set, lane::select, lane::sqrt, lane::to_flag;
   // Rotate the stored spring into the plane normal to n. Rescaling to the old length keeps the stored
   // elastic energy when the contact plane turns (rigid-body rotation of the pair must not load it).
-  const Vec3Of<T> stored = h.spring;
-  const T old_len2 = dot(stored, stored);
-  const Vec3Of<T> projected = stored - dot(stored, n) * n;
-  const T new_len2 = dot(projected, projected);
-  const Vec3Of<T> rescaled = projected * sqrt(old_len2 / new_len2);
-  Vec3Of<T> s = select(old_len2 > 0.0, select(new_len2 > 0.0, rescaled, projected), stored);
+  Vec3Of<T> s = h.spring;
+  const T old_len2 = dot(s, s);
+  const MaskOf<T> stored = old_len2 > 0.0;
+  if (any(stored)) {
+    const Vec3Of<T> projected = s - dot(s, n) * n;
+    const T new_len2 = dot(projected, projected);
+    const Vec3Of<T> rescaled = projected * sqrt(old_len2 / new_len2);
+    s = select(stored, select(new_len2 > 0.0, rescaled, projected), s);
+  }
   s += dt * v_t; // Eq. 5
   const T spring_force2 = in.stiffness * in.stiffness * dot(s, s);
   const T static_limit = in.mu_static * in.coulomb_force;
@@ -39,17 +42,20 @@ DOSATOR_KERNEL Vec3Of<T> coulomb_spring(ContactHistoryOf<T>& h, const Vec3Of<T>&
   MaskOf<T> slides = spring_force2 > static_limit * static_limit;
   if (in.variant == SlipVariant::hold)
     slides = slides | (is_set(h.sliding) & (spring_force2 > dynamic_limit * dynamic_limit)); // held
-  // Sliding: Eq. 6 with the dynamic coefficient: the force sits at mu_d F_C against the spring and the
-  // spring is truncated to match it (no damping in that step, as in LIGGGHTS); a zero spring gives zero.
-  const T len = sqrt(dot(s, s));
-  const MaskOf<T> stretched = len > 0.0;
-  const Vec3Of<T> slide_force = (-dynamic_limit / len) * s;
-  const Vec3Of<T> truncated = (-1.0 / in.stiffness) * slide_force;
   // Sticking: Eq. 3.
-  const Vec3Of<T> stick_force = -in.stiffness * s - in.damping * v_t;
-  const Vec3Of<T> force = select(slides, select(stretched, slide_force, Vec3Of<T>{}), stick_force);
+  Vec3Of<T> force = -in.stiffness * s - in.damping * v_t;
   h.sliding = to_flag(slides);
-  h.spring = select(slides & stretched, truncated, s);
+  if (any(slides)) {
+    // Sliding: Eq. 6 with the dynamic coefficient: the force sits at mu_d F_C against the spring and the
+    // spring is truncated to match it (no damping in that step, as in LIGGGHTS); a zero spring gives zero.
+    const T len = sqrt(dot(s, s));
+    const MaskOf<T> stretched = len > 0.0;
+    const Vec3Of<T> slide_force = (-dynamic_limit / len) * s;
+    const Vec3Of<T> truncated = (-1.0 / in.stiffness) * slide_force;
+    force = select(slides, select(stretched, slide_force, Vec3Of<T>{}), force);
+    s = select(slides & stretched, truncated, s);
+  }
+  h.spring = s;
   return force;
 }
 
