@@ -106,7 +106,7 @@ void evaluate_batch(const PairContacts& c, const PairParticles& p, ContactHistor
   const Index pair = c.pair == nullptr ? Index{} : load_index<T>(c.pair + k0);
   ContactForceOf<T> f;
   ContactHistoryOf<T> h;
-  auto done = pair != pair;
+  decltype(pair == pair[0]) done{}; // lanes whose pair table entry has been evaluated
   for (int w = 0; w < T::width; ++w) {
     if (done[w] != 0) continue;
     const auto same = pair == pair[w];
