@@ -4,14 +4,15 @@ file(GLOB DOSATOR_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 add_library(dosator_validation STATIC ${DOSATOR_VALIDATION_SOURCES})
 target_include_directories(dosator_validation PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                            $<INSTALL_INTERFACE:include>)
-target_link_libraries(dosator_validation PUBLIC dosator_engine PRIVATE dosator_warnings)
+target_link_libraries(dosator_validation PUBLIC dosator_engine PRIVATE dosator_warnings GSL::gsl)
 target_link_libraries(dosator PRIVATE dosator_validation)
 # `dosator validate` finds the manifests under this folder (validation/runs/<suite>/suite.toml).
 target_compile_definitions(dosator PRIVATE DOSATOR_VALIDATION_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
-# Unit tests of the machinery (manifest, comparison, report arithmetic): label unit.
+# Unit tests of the machinery (manifest, comparison, report arithmetic, designs of experiments): label unit.
 include(GoogleTest)
-add_executable(validation_unit_tests tests/test_validation_suite.cpp)
+file(GLOB DOSATOR_VALIDATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
+add_executable(validation_unit_tests ${DOSATOR_VALIDATION_TEST_SOURCES})
 target_link_libraries(validation_unit_tests PRIVATE dosator_validation dosator_warnings GTest::gtest_main)
 target_compile_definitions(validation_unit_tests PRIVATE DOSATOR_VALIDATION_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(validation_unit_tests TEST_PREFIX "validation_unit." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
