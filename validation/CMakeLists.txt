@@ -44,3 +44,9 @@ if(DOSATOR_CI_REFERENCES)
                    ${CMAKE_CURRENT_BINARY_DIR}/ci-report)
   set_tests_properties(validation.report PROPERTIES LABELS validation TIMEOUT 600)
 endif()
+
+# `dosator calibrate` end to end on a small study (validation/calibration/ci_luding_bed.toml, 6 small beds).
+add_test(NAME validation.calibrate_small
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/calibrate_small.sh $<TARGET_FILE:dosator>
+                 ${CMAKE_CURRENT_BINARY_DIR}/calibrate-small)
+set_tests_properties(validation.calibrate_small PROPERTIES LABELS validation TIMEOUT 600 PROCESSORS 2)

@@ -4,6 +4,7 @@
 #include "dosator/contact/laws.hpp"
 #include "dosator/error.hpp"
 #include "text.hpp"
+#include "toml_reading.hpp"
 
 #include <toml++/toml.h>
 
@@ -29,74 +30,6 @@ fs::path suite_manifest(const fs::path& validation_dir, const std::string& name)
 }
 
 namespace {
-
-// Reads the keys of one TOML table and, at finish(), rejects the keys nobody asked for.
-class TableReader {
-public:
-  TableReader(const toml::table& t, std::string where) : t_(t), where_(std::move(where)) {}
-  std::string string(const std::string& key, bool required, const std::string& fallback = {}) {
-    used_.insert(key);
-    const toml::node* n = t_.get(key);
-    if (!n) {
-      if (required) throw InputError(where_ + ": missing key \"" + key + "\"");
-      return fallback;
-    }
-    const auto v = n->value<std::string>();
-    if (!v) throw InputError(where_ + ": " + key + " must be a string");
-    return *v;
-  }
-  double number(const std::string& key, bool required, double fallback = 0) {
-    used_.insert(key);
-    const toml::node* n = t_.get(key);
-    if (!n) {
-      if (required) throw InputError(where_ + ": missing key \"" + key + "\"");
-      return fallback;
-    }
-    const auto v = n->value<double>();
-    if (!v || !std::isfinite(*v)) throw InputError(where_ + ": " + key + " must be a finite number");
-    return *v;
-  }
-  bool boolean(const std::string& key, bool fallback) {
-    used_.insert(key);
-    const toml::node* n = t_.get(key);
-    if (!n) return fallback;
-    const auto v = n->value<bool>();
-    if (!v) throw InputError(where_ + ": " + key + " must be true or false");
-    return *v;
-  }
-  void skip(const std::string& key) { used_.insert(key); }
-  void finish() const {
-    for (const auto& [k, v] : t_)
-      if (!used_.count(std::string(k.str())))
-        throw InputError(where_ + ": unknown key \"" + std::string(k.str()) + "\"");
-  }
-
-private:
-  const toml::table& t_;
-  std::string where_;
-  std::set<std::string> used_;
-};
-
-const toml::array* array_of_tables(const toml::table& root, const std::string& key,
-                                   const std::string& where) {
-  const toml::node* n = root.get(key);
-  if (!n) return nullptr;
-  const toml::array* a = n->as_array();
-  if (!a || !a->is_array_of_tables())
-    throw InputError(where + ": " + key + " must be an array of tables [[" + key + "]]");
-  return a;
-}
-
-toml::table parse_manifest(const fs::path& file) {
-  try {
-    return toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    std::ostringstream m;
-    m << file.string() << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
-      << e.description();
-    throw InputError(m.str());
-  }
-}
 
 Tolerance read_tolerance(const toml::node& t, const std::string& where) {
   if (!t.as_table()) throw InputError(where + ": tolerance must be a table");

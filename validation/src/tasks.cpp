@@ -1,6 +1,9 @@
 // Child processes and the job scheduler of `dosator validate`.
 #include "tasks.hpp"
 
+#include "dosator/io/config.hpp"
+#include "dosator/io/hdf5.hpp"
+
 #include <atomic>
 #include <cerrno>
 #include <csignal>
@@ -76,6 +79,16 @@ std::string log_tail(const fs::path& log, std::size_t lines) {
   for (std::size_t k = all.size() > lines ? all.size() - lines : 0; k < all.size(); ++k)
     out += "    | " + all[k] + "\n";
   return out;
+}
+
+bool written_from(const fs::path& output, const std::string& config) {
+  if (!fs::exists(output)) return false;
+  try {
+    const h5::File f = h5::File::open(output);
+    return f.has_attribute("config") && same_configuration(f.string_attribute("config"), config);
+  } catch (const std::exception&) {
+    return false;
+  }
 }
 
 bool complete_trace(const fs::path& trace) {

@@ -35,6 +35,9 @@ bool wait_succeeded(pid_t pid);
 // The last `lines` lines of a log, indented for the summary.
 std::string log_tail(const std::filesystem::path& log, std::size_t lines);
 
+// True if `output` (a bed or trace file) exists and was written from this configuration (same keys and
+// values, comments and number layout aside: same_configuration, io/config.hpp).
+bool written_from(const std::filesystem::path& output, const std::string& config);
 // A dose's trace is complete once its checkpoint is gone (the dose removes it at the end).
 bool complete_trace(const std::filesystem::path& trace);
 

@@ -50,18 +50,6 @@ Settings settle(const Suite& suite, const ValidateOptions& o) {
   return s;
 }
 
-// True if `output` (a bed or trace file) exists and was written from this configuration (same keys and
-// values, comments and number layout aside: same_configuration).
-bool written_from(const fs::path& output, const std::string& config) {
-  if (!fs::exists(output)) return false;
-  try {
-    const h5::File f = h5::File::open(output);
-    return f.has_attribute("config") && same_configuration(f.string_attribute("config"), config);
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
 Task bed_task(const BedEntry& b, const Settings& s) {
   Task t;
   t.is_bed = true;

@@ -1,0 +1,116 @@
+// The calibration study file: factor levels and scales, the overrides of a point, and the errors that name
+// the file and the key.
+#include "dosator/validation/calibrate.hpp"
+
+#include "dosator/error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+
+#ifndef DOSATOR_VALIDATION_DIR
+#define DOSATOR_VALIDATION_DIR "validation"
+#endif
+
+namespace dosator::validation {
+namespace {
+
+namespace fs = std::filesystem;
+
+class StudyFile : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() / ("dosator_study_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  // A study on the ci Luding bed with `body` after the header lines.
+  fs::path write(const std::string& body) {
+    const fs::path p = dir / "study.toml";
+    std::ofstream(p) << "name = \"t\"\nbed = \"" << DOSATOR_VALIDATION_DIR
+                     << "/runs/ci/bed_luding_h5.toml\"\n"
+                     << body;
+    return p;
+  }
+  std::string error_of(const std::string& body) {
+    try {
+      (void)load_study(write(body));
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  }
+  fs::path dir;
+};
+
+const char* const two_factors = R"(
+[[factor]]
+key = "bed.settling_velocity"
+low = 0.6
+high = 1.0
+[[factor]]
+key = "luding.k1"
+low = 50.0
+high = 200.0
+scale = "log"
+[[response]]
+name = "rho"
+kind = "bed_density"
+)";
+
+TEST_F(StudyFile, LevelsAndScalesGiveThePointsOverrides) {
+  const Study s = load_study(write(std::string("centre_points = 1\n") + two_factors));
+  ASSERT_EQ(s.design.points.size(), 5u);
+  EXPECT_EQ(s.factors[0].natural(-1), 0.6);
+  EXPECT_EQ(s.factors[0].natural(1), 1.0);
+  EXPECT_NEAR(s.factors[0].natural(0), 0.8, 1e-15);
+  EXPECT_NEAR(s.factors[1].natural(0), 100.0, 1e-12); // log scale: the geometric mean sqrt(50 x 200)
+  EXPECT_NEAR(s.factors[1].coded(100.0), 0.0, 1e-15);
+  const auto sets = point_sets(s, {1.0, -1.0}, true);
+  ASSERT_EQ(sets.size(), 2u);
+  EXPECT_EQ(sets[0], "bed.settling_velocity=1");
+  EXPECT_EQ(sets[1], "luding.k1=50");
+  EXPECT_TRUE(point_sets(s, {1.0, -1.0}, false).empty()); // no [[run]]: factors go to the bed only
+}
+
+TEST_F(StudyFile, FractionalDesignsTakeGenerators) {
+  const std::string third = "[[factor]]\nkey = \"luding.kc\"\nlow = 10.0\nhigh = 50.0\n";
+  const Study s = load_study(
+      write(std::string("design = \"fractional\"\ngenerators = [\"C=AB\"]\n") + two_factors + third));
+  EXPECT_EQ(s.design.points.size(), 4u);
+  EXPECT_EQ(s.design.resolution, 3);
+}
+
+TEST_F(StudyFile, ErrorsNameTheFileAndTheKey) {
+  EXPECT_NE(error_of(std::string(two_factors) + "[[factor]]\nkey = \"luding.kc\"\nlow = 5.0\nhigh = 5.0\n")
+                .find("low must be < high"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string("design = \"latin\"\n") + two_factors).find("full, fractional or ofat"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string("generators = [\"B=A\"]\n") + two_factors).find("generators need design"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string("colour = 1\n") + two_factors).find("unknown key \"colour\""),
+            std::string::npos);
+  const std::string trace = R"(
+[[response]]
+name = "mass"
+kind = "trace"
+run = "run01"
+)";
+  EXPECT_NE(error_of(std::string(two_factors) + trace).find("run = \"run01\" is not a [[run]]"),
+            std::string::npos);
+  // A key the bed configuration does not have: refused by the engine's own reader, before anything runs.
+  const std::string unknown = "[[factor]]\nkey = \"luding.stiffness\"\nlow = 1.0\nhigh = 2.0\n";
+  const std::string e = error_of(std::string(two_factors) + unknown);
+  EXPECT_NE(e.find("study.toml"), std::string::npos) << e;
+  EXPECT_NE(e.find("luding.stiffness"), std::string::npos) << e;
+  // A level the engine rejects (k1 <= 0) names the key and the value.
+  const std::string negative = "[[factor]]\nkey = \"luding.kc\"\nlow = -5.0\nhigh = 5.0\n";
+  EXPECT_NE(error_of(std::string(two_factors) + negative).find("kc"), std::string::npos);
+}
+
+} // namespace
+} // namespace dosator::validation
