@@ -186,7 +186,7 @@ void validate_state(const Simulation::State& s, const std::string& file) {
 
 void write_state(const std::filesystem::path& path, const Simulation::State& s,
                  const std::map<std::string, std::string>& text_attributes,
-                 const std::map<std::string, double>& number_attributes) {
+                 const std::map<std::string, double>& number_attributes, const StateFileExtra& extra) {
   detail::check_attribute_names(text_attributes, number_attributes, state_reserved, path);
   write_hdf5_atomically(path, [&](h5::File& f) {
     detail::write_root_attributes(f, "dosator-state", state_format_version, text_attributes,
@@ -196,11 +196,12 @@ void write_state(const std::filesystem::path& path, const Simulation::State& s,
     write_particles(f, s.particles);
     write_neighbour_list(f, s.list);
     write_wall_history(f, s.wall_history);
+    if (extra) extra(f);
   });
 }
 
 Simulation::State read_state(const std::filesystem::path& path, std::map<std::string, std::string>* text_out,
-                             std::map<std::string, double>* numbers_out) {
+                             std::map<std::string, double>* numbers_out, const StateFileExtra& extra) {
   h5::File f = detail::open_dosator_file(path, "dosator-state", state_format_version,
                                          "dosator state (bed/checkpoint) file");
   Simulation::State s;
@@ -217,6 +218,7 @@ Simulation::State read_state(const std::filesystem::path& path, std::map<std::st
     throw InputError(e.what());
   }
   validate_state(s, path.string());
+  if (extra) extra(f);
   if (text_out != nullptr) *text_out = std::move(text);
   if (numbers_out != nullptr) *numbers_out = std::move(numbers);
   return s;

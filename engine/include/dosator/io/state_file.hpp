@@ -7,21 +7,33 @@
 #include "dosator/core/simulation.hpp"
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 
 namespace dosator {
+
+namespace h5 {
+class Group;
+}
+
+// Adds groups of the caller's own to a state file's root while it is written, or reads them back (a dose
+// checkpoint's partial trace): the state and those groups are then one file, replaced atomically together.
+using StateFileExtra = std::function<void(const h5::Group& root)>;
 
 // Stores every member of the state exactly: restore(read_state(path)) continues bitwise identically to
 // the simulation that wrote it. Root attributes "format", "format_version", "time", "steps" are reserved
 // (std::invalid_argument); "program_version" defaults to dosator's version.
 void write_state(const std::filesystem::path& path, const Simulation::State& s,
                  const std::map<std::string, std::string>& text_attributes = {},
-                 const std::map<std::string, double>& number_attributes = {});
+                 const std::map<std::string, double>& number_attributes = {},
+                 const StateFileExtra& extra = {});
 // Throws InputError naming the file if it is missing, not HDF5, not a dosator state file, or inconsistent
-// (array lengths, CSR indices). The attributes other than the reserved ones go to *_out when given.
+// (array lengths, CSR indices). The attributes other than the reserved ones go to *_out when given; `extra`
+// (when given) reads the caller's groups from the open file.
 Simulation::State read_state(const std::filesystem::path& path,
                              std::map<std::string, std::string>* text_out = nullptr,
-                             std::map<std::string, double>* numbers_out = nullptr);
+                             std::map<std::string, double>* numbers_out = nullptr,
+                             const StateFileExtra& extra = {});
 
 } // namespace dosator

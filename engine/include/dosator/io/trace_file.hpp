@@ -12,6 +12,10 @@
 
 namespace dosator {
 
+namespace h5 {
+class Group;
+}
+
 // A time series: columns[k] holds the values of quantity names[k]; all columns have the same length.
 // Names: printable ASCII without '/', ',', '"' or spaces, not "." or "..", unique.
 struct Trace {
@@ -33,6 +37,12 @@ struct Trace {
 void write_trace(const std::filesystem::path& path, const Trace& trace);
 // Throws InputError naming the file if it is missing, not HDF5, or not a dosator trace.
 Trace read_trace(const std::filesystem::path& path);
+// The same layout inside another file (a checkpoint's partial trace): the group <parent>/<name> carries the
+// root attributes of a trace file and holds <name>/trace/<quantity>. The file is named in messages only.
+void write_trace_group(const h5::Group& parent, const std::string& name, const Trace& trace,
+                       const std::filesystem::path& file);
+// InputError naming the file and the group when it is missing or not a dosator trace.
+Trace read_trace_group(const h5::Group& parent, const std::string& name, const std::filesystem::path& file);
 // CSV: header line = names, then one row per sample, %.17g (exact round trip), atomic.
 void write_trace_csv(const std::filesystem::path& path, const Trace& trace);
 
