@@ -1,11 +1,11 @@
 // Dosing-process tests (issue 4): mass accounting, the three filling stages, 1 vs 2 threads, checkpoint and
 // resume, bed round trip. They run on a reduced bed (coarse particles, small box) so each takes seconds.
 #include "dosator/error.hpp"
+#include "dosator/io/state_file.hpp"
+#include "dosator/io/trace_file.hpp"
 #include "dosator/process/bed.hpp"
 #include "dosator/process/bed_file.hpp"
 #include "dosator/process/dose.hpp"
-#include "dosator/io/state_file.hpp"
-#include "dosator/io/trace_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -207,7 +207,9 @@ TEST(Dose, ThreadsAndResumeAreBitwiseIdentical) {
   const DoseOutcome first = run_dose(c, bed, dir / "part.h5", o);
   ASSERT_TRUE(first.interrupted);
   ASSERT_TRUE(fs::exists(dir / "part.h5.checkpoint.h5"));
-  const Trace partial = read_trace(dir / "part.h5"); // valid partial trace
+  const Trace partial = read_trace(dir / "part.h5"); // valid partial trace, marked as one
+  EXPECT_EQ(partial.number_attributes.at("partial"), 1.0);
+  EXPECT_EQ(full.number_attributes.count("partial"), 0u);
   EXPECT_LT(partial.column("t").size(), full.column("t").size());
   EXPECT_GT(partial.column("t").size(), 1u);
   DoseOptions again;
@@ -216,6 +218,7 @@ TEST(Dose, ThreadsAndResumeAreBitwiseIdentical) {
   const DoseOutcome second = run_dose(c, bed, dir / "part.h5", again);
   ASSERT_FALSE(second.interrupted);
   const Trace resumed = read_trace(dir / "part.h5");
+  EXPECT_EQ(resumed.number_attributes.count("partial"), 0u);
   for (const std::string& name : full.names)
     EXPECT_TRUE(same_bits(full.column(name), resumed.column(name))) << name << " differs after resume";
   EXPECT_FALSE(fs::exists(dir / "part.h5.checkpoint.h5"));

@@ -3,7 +3,9 @@
 #include "dosator/core/timestep.hpp"
 #include "dosator/error.hpp"
 #include "dosator/io/config.hpp"
+#include "dosator/io/digest.hpp"
 #include "dosator/io/law_config.hpp"
+#include "dosator/io/lock_file.hpp"
 #include "dosator/io/state_file.hpp"
 #include "dosator/process/bed_file.hpp"
 #include "dosator/process/bed_simulation.hpp"
@@ -191,13 +193,14 @@ private:
   void record(); // one trace sample
   void sample(long k, long total_steps);
   Trace trace() const;
-  void save_checkpoint() const { write_checkpoint(checkpoint_, sim_.state(), trace()); }
+  void save_checkpoint() const;
   void report_progress(long k, long total_steps, double end_time, Clock::time_point now);
   DoseOutcome finish(DoseOutcome outcome) const;
 
   const DoseConfig& c_;
   const DoseOptions& options_;
   std::filesystem::path out_;
+  OutputLock lock_; // taken first: a second writer of `out_` stops before any work
   Clock::time_point start_ = Clock::now();
   double wall_before_ = 0; // wall time of earlier segments of a resumed run [s]
   BedFile bed_;
@@ -215,15 +218,17 @@ private:
 
 DoseRun::DoseRun(const DoseConfig& c, const std::filesystem::path& bed_path, const std::filesystem::path& out,
                  const DoseOptions& options)
-    : c_(c), options_(options), out_(out), bed_(read_bed(bed_path, c)),
+    : c_(c), options_(options), out_(out), lock_(out), bed_(read_bed(bed_path, c)),
       motion_(dose_motion(c, bed_.bed_height)), geometry_(place_tube(c, bed_)),
       sim_(dose_simulation(c, bed_, geometry_, motion_)),
       tube_(&dynamic_cast<const DosatorTube&>(sim_.wall(tube_wall))),
       checkpoint_{options.checkpoint.empty() ? std::filesystem::path(out.string() + ".checkpoint.h5")
                                              : options.checkpoint,
-                  out, c.toml_text, std::filesystem::absolute(bed_path).string()},
+                  c.toml_text, std::filesystem::absolute(bed_path).string(), file_digest(bed_path)},
       snapshots_(c.snapshot_dir.empty() ? std::filesystem::path(out.string() + ".snapshots")
                                         : std::filesystem::path(c.snapshot_dir)) {
+  lock_.remove_stale_temporaries(out_); // of runs killed while writing (we hold the lock: none is alive)
+  lock_.remove_stale_temporaries(checkpoint_.file);
   define_rows();
   if (options.resume)
     resume();
@@ -274,7 +279,7 @@ void DoseRun::start() {
 void DoseRun::resume() {
   ResumePoint p = read_checkpoint(checkpoint_);
   sim_.restore(std::move(p.state));
-  recorder_.restore(p.partial, out_);
+  recorder_.restore(p.partial, checkpoint_.file);
   if (auto w = p.partial.number_attributes.find("wall_seconds"); w != p.partial.number_attributes.end())
     wall_before_ = w->second;
 }
@@ -296,6 +301,7 @@ Trace DoseRun::trace() const {
   t.text_attributes["config"] = c_.toml_text;
   t.text_attributes["program_version"] = version;
   t.text_attributes["bed"] = checkpoint_.bed;
+  t.text_attributes["bed_digest"] = checkpoint_.bed_digest.hex();
   t.text_attributes["model"] = std::string(to_string(c_.model));
   if (bed_.config) t.text_attributes["bed_config"] = *bed_.config;
   t.number_attributes["dt"] = c_.dt;
@@ -322,6 +328,16 @@ Trace DoseRun::trace() const {
   return t;
 }
 
+// The checkpoint alone is what --resume reads; the partial trace at `out_` (marked "partial" = 1) is a copy
+// for the user, written after it, so that a kill between the two leaves a complete checkpoint.
+void DoseRun::save_checkpoint() const {
+  Trace partial = trace();
+  partial.number_attributes["partial"] = 1;
+  write_checkpoint(checkpoint_, sim_.state(), partial);
+  test_kill_point("checkpoint-written");
+  write_trace(out_, partial);
+}
+
 void DoseRun::report_progress(long k, long total_steps, double end_time, Clock::time_point now) {
   const double since = seconds_between(last_progress_, now);
   if (!options_.progress || !(since > options_.progress_seconds || k == total_steps)) return;
@@ -343,7 +359,7 @@ DoseOutcome DoseRun::finish(DoseOutcome outcome) const {
   if (!outcome.interrupted) {
     write_trace(out_, outcome.trace);
     std::error_code ec;
-    std::filesystem::remove(checkpoint_.state, ec);
+    std::filesystem::remove(checkpoint_.file, ec);
   }
   return outcome;
 }

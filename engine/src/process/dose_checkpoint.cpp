@@ -1,30 +1,81 @@
 #include "dosator/process/dose_checkpoint.hpp"
 
 #include "dosator/error.hpp"
+#include "dosator/io/state_file.hpp"
 
+#include <csignal>
+#include <cstdlib>
 #include <map>
+#include <string>
 #include <utility>
 
 namespace dosator {
 
+namespace {
+
+constexpr const char* partial_trace_group = "partial_trace";
+
+void check_bed(const DoseCheckpoint& ck, std::map<std::string, std::string>& text) {
+  const std::string& digest = text["bed_digest"];
+  if (digest.empty())
+    throw InputError(ck.file.string() + ": the checkpoint has no bed digest (written by an older dosator); "
+                                        "start without --resume");
+  if (digest == ck.bed_digest.hex()) return; // the same bed, wherever it lies now
+  throw InputError(ck.file.string() + ": the checkpoint was written for the bed " + text["bed"] +
+                   " (content digest " + digest + "), but --bed " + ck.bed + " has other content (digest " +
+                   ck.bed_digest.hex() + "): a different bed" +
+                   (text["bed"] == ck.bed ? " at the same path" : "") +
+                   "; give the original bed, or start without --resume");
+}
+
+} // namespace
+
 void write_checkpoint(const DoseCheckpoint& ck, const Simulation::State& state, const Trace& partial) {
-  write_state(ck.state, state, {{"config", ck.config_text}, {"bed", ck.bed}}, {});
-  write_trace(ck.trace, partial);
+  const std::map<std::string, std::string> text{
+      {"config", ck.config_text}, {"bed", ck.bed}, {"bed_digest", ck.bed_digest.hex()}};
+  write_state(ck.file, state, text, {}, [&](const h5::Group& root) {
+    write_trace_group(root, partial_trace_group, partial, ck.file);
+    test_kill_point("checkpoint-unrenamed");
+  });
 }
 
 ResumePoint read_checkpoint(const DoseCheckpoint& ck) {
+  std::error_code ec;
+  if (!std::filesystem::exists(ck.file, ec))
+    throw InputError(ck.file.string() +
+                     ": no checkpoint to resume from (the run ended, or was stopped before "
+                     "its first checkpoint); start without --resume");
   std::map<std::string, std::string> text;
   ResumePoint r;
-  r.state = read_state(ck.state, &text, nullptr);
-  if (text["config"] != ck.config_text || text["bed"] != ck.bed)
-    throw InputError(ck.state.string() + ": the checkpoint was written by a different configuration or bed; "
-                                         "start without --resume");
-  r.partial = read_trace(ck.trace);
+  std::string partial_error; // reported after the configuration and the bed: those say more
+  r.state = read_state(ck.file, &text, nullptr, [&](const h5::Group& root) {
+    try {
+      r.partial = read_trace_group(root, partial_trace_group, ck.file);
+    } catch (const InputError& e) {
+      partial_error = e.what();
+    }
+  });
+  if (text["config"] != ck.config_text)
+    throw InputError(ck.file.string() + ": the checkpoint was written by a different configuration; "
+                                        "start without --resume");
+  check_bed(ck, text);
+  if (!partial_error.empty()) throw InputError(partial_error + "; start without --resume");
   auto it = r.partial.number_attributes.find("steps");
   if (it == r.partial.number_attributes.end() || static_cast<long>(it->second) != r.state.steps)
-    throw InputError(ck.trace.string() + ": the partial trace does not belong to the checkpoint " +
-                     ck.state.string() + " (different step count); start without --resume");
+    throw InputError(ck.file.string() + ": /" + partial_trace_group +
+                     " does not end at the checkpoint's step " + std::to_string(r.state.steps) +
+                     "; start without --resume");
   return r;
+}
+
+void test_kill_point(const char* point) {
+  static const char* const request = std::getenv("DOSATOR_TEST_KILL_AT"); // NOLINT(concurrency-mt-unsafe)
+  if (request == nullptr) return;
+  static std::map<std::string, long> passes;
+  const std::string spec = request, name = point;
+  const std::size_t colon = spec.rfind(':');
+  if (colon == std::string::npos || spec.compare(0, colon, name) != 0) return;
+  if (++passes[name] == std::atol(spec.c_str() + colon + 1)) std::raise(SIGKILL);
 }
 
 } // namespace dosator

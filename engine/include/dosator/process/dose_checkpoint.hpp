@@ -1,10 +1,12 @@
-// Checkpoints of a dosing run: the complete simulation state (io/state_file.hpp write_state, from which the run
-// continues bitwise identically) tagged with the configuration and the bed it belongs to, written together
-// with a valid partial trace; and reading them back for --resume with the checks that the three belong
-// together.
+// Checkpoints of a dosing run: ONE file holding the complete simulation state (io/state_file.hpp write_state,
+// from which the run continues bitwise identically), the partial trace up to that state (group
+// /partial_trace, io/trace_file.hpp write_trace_group) and what identifies the run: its configuration and the
+// content digest of its bed. The file is replaced atomically as a whole, so a run killed at any moment
+// leaves either the previous checkpoint or the new one, each complete and self-consistent; the trace at
+// --out is only a copy for the user. Reading it back for --resume checks that it belongs to this run.
 #pragma once
 #include "dosator/core/simulation.hpp"
-#include "dosator/io/state_file.hpp"
+#include "dosator/io/digest.hpp"
 #include "dosator/io/trace_file.hpp"
 
 #include <filesystem>
@@ -13,13 +15,14 @@
 namespace dosator {
 
 struct DoseCheckpoint {
-  std::filesystem::path state; // the checkpoint file (default <trace>.checkpoint.h5)
-  std::filesystem::path trace; // the run's trace file, which holds the partial trace
-  std::string config_text;     // the run's complete configuration (DoseConfig::toml_text)
-  std::string bed;             // the absolute path of the bed file
+  std::filesystem::path file; // the checkpoint (default <trace>.checkpoint.h5)
+  std::string config_text;    // the run's complete configuration (DoseConfig::toml_text)
+  std::string bed;            // the bed file's absolute path (for messages and the trace's "bed" attribute)
+  Digest bed_digest;          // XXH3-128 of the bed file's bytes: what identifies the bed on --resume
 };
 
-// Writes the state (attributes "config" and "bed"), then the partial trace; each atomically.
+// Writes the state (root attributes "config", "bed", "bed_digest") and the partial trace (/partial_trace) as
+// one file, atomically.
 void write_checkpoint(const DoseCheckpoint& ck, const Simulation::State& state, const Trace& partial);
 
 struct ResumePoint {
@@ -27,8 +30,16 @@ struct ResumePoint {
   Trace partial;
 };
 
-// InputError naming the file when the checkpoint was written by another configuration or bed, or when
-// the partial trace's "steps" attribute is not the checkpoint's step count (both: "start without --resume").
+// InputError naming the checkpoint when it is missing, was written by another configuration, for a bed of
+// other content (naming both bed files and both digests; a copy of the same bed at another path is the same
+// bed), has no partial trace, or its partial trace does not end at the state's step.
 ResumePoint read_checkpoint(const DoseCheckpoint& ck);
+
+// Test hook for the fault tests (engine/tests/faults/kill_resume.sh, docs/bed-and-dose.md): with the
+// environment variable DOSATOR_TEST_KILL_AT="<point>:<n>", the n-th pass through `point` (counted per
+// process) kills this process with SIGKILL. Without the variable (every normal run) it does nothing.
+// Points: "checkpoint-unrenamed" (the new checkpoint is complete in its temporary file, not yet renamed),
+// "checkpoint-written" (renamed, the partial trace copy at --out not yet written).
+void test_kill_point(const char* point);
 
 } // namespace dosator
