@@ -1,6 +1,8 @@
 // Child processes and the job scheduler of `dosator validate`.
 #include "tasks.hpp"
 
+#include "dosator/io/hdf5.hpp"
+
 #include <atomic>
 #include <cerrno>
 #include <csignal>
@@ -79,7 +81,12 @@ std::string log_tail(const fs::path& log, std::size_t lines) {
 }
 
 bool complete_trace(const fs::path& trace) {
-  return fs::exists(trace) && !fs::exists(fs::path(trace.string() + ".checkpoint.h5"));
+  if (!fs::exists(trace) || fs::exists(fs::path(trace.string() + ".checkpoint.h5"))) return false;
+  try {
+    return !h5::File::open(trace).has_attribute("partial"); // the copy of a checkpoint's partial trace
+  } catch (const std::exception&) {
+    return false;
+  }
 }
 
 namespace {

@@ -35,7 +35,8 @@ bool wait_succeeded(pid_t pid);
 // The last `lines` lines of a log, indented for the summary.
 std::string log_tail(const std::filesystem::path& log, std::size_t lines);
 
-// A dose's trace is complete once its checkpoint is gone (the dose removes it at the end).
+// A dose's trace is complete once its checkpoint is gone (the dose removes it at the end) and it is not
+// marked "partial".
 bool complete_trace(const std::filesystem::path& trace);
 
 // Runs the tasks, at most `jobs` at once: beds first, then the ready runs, the most expensive first. SIGINT

@@ -75,7 +75,8 @@ Task bed_task(const BedEntry& b, const Settings& s) {
 }
 
 // A dose run on the bed of task `bed`; reused when its trace is complete and written from the same
-// configuration on a reused bed, resumed when only a checkpoint is there.
+// configuration on a reused bed, resumed when its checkpoint (which the dose checks against the bed's
+// content) was written from that configuration.
 Task run_task(const RunEntry& e, int bed, const std::vector<Task>& tasks, const ValidateOptions& o,
               const Settings& s) {
   Task t;
@@ -93,11 +94,10 @@ Task run_task(const RunEntry& e, int bed, const std::vector<Task>& tasks, const 
   }
   const bool bed_reused = tasks[bed].state == TaskState::reused;
   const fs::path checkpoint = t.output.string() + ".checkpoint.h5";
-  const bool same_config =
-      s.reuse && bed_reused && written_from(t.output, configuration_text(e.config, o.sets));
-  if (same_config && complete_trace(t.output))
+  const std::string config = configuration_text(e.config, o.sets);
+  if (s.reuse && bed_reused && written_from(t.output, config) && complete_trace(t.output))
     t.state = TaskState::reused;
-  else if (same_config && fs::exists(checkpoint))
+  else if (s.reuse && bed_reused && written_from(checkpoint, config)) // it holds the config, state, trace
     t.argv.emplace_back("--resume");
   return t;
 }
