@@ -1,3 +1,4 @@
+#!/usr/bin/env bash
 # SIGKILL at random moments of a dose with frequent checkpoints, each followed by `--resume` (issue 14, item 5):
 # every resume must work and every completed trace must be bitwise the uninterrupted one. Then two kills at
 # fixed points of a checkpoint write (the test hook DOSATOR_TEST_KILL_AT, docs/bed-and-dose.md): inside the
@@ -6,6 +7,7 @@
 set -u
 DOSATOR=$1
 rm -rf "$2" && mkdir -p "$2" && cd "$2" || exit 1
+# shellcheck source=lib/small_dose.bash
 source "$(dirname "${BASH_SOURCE[0]}")/lib/small_dose.bash"
 
 make_small_bed || fail "cannot make the bed"

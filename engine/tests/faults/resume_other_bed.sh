@@ -1,3 +1,4 @@
+#!/usr/bin/env bash
 # --resume identifies the bed by its content (issue 14, item 3): the same bed copied to another path resumes
 # (to the uninterrupted trace, bitwise); a different bed at the original path is refused with exit 2, naming
 # both bed files and saying that their content differs.
@@ -5,6 +6,7 @@
 set -u
 DOSATOR=$1
 rm -rf "$2" && mkdir -p "$2" && cd "$2" || exit 1
+# shellcheck source=lib/small_dose.bash
 source "$(dirname "${BASH_SOURCE[0]}")/lib/small_dose.bash"
 
 make_small_bed || fail "cannot make the bed"

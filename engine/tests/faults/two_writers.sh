@@ -1,3 +1,4 @@
+#!/usr/bin/env bash
 # One writer per output (issue 14, item 4): a second `dose` on the --out of a running one exits 2 at once,
 # naming the first (its pid), and leaves the first's result intact (bitwise the trace of an undisturbed run);
 # the lock file goes at a clean end, and one left by a killed run does not block the next.
@@ -5,6 +6,7 @@
 set -u
 DOSATOR=$1
 rm -rf "$2" && mkdir -p "$2" && cd "$2" || exit 1
+# shellcheck source=lib/small_dose.bash
 source "$(dirname "${BASH_SOURCE[0]}")/lib/small_dose.bash"
 
 make_small_bed || fail "cannot make the bed"

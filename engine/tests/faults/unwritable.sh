@@ -1,3 +1,4 @@
+#!/usr/bin/env bash
 # An output folder that cannot be written (issue 14, item 10): `dose` exits 2 at once, naming the folder and
 # the reason, without running (before: the whole run, then a failure when writing). Root ignores permission
 # bits, so as root the program runs as `nobody` (setpriv) on a 555 folder, and in a read-only tmpfs of a private
@@ -6,6 +7,7 @@
 set -u
 DOSATOR=$1
 rm -rf "$2" && mkdir -p "$2" && cd "$2" || exit 1
+# shellcheck source=lib/small_dose.bash
 source "$(dirname "${BASH_SOURCE[0]}")/lib/small_dose.bash"
 
 make_small_bed || fail "cannot make the bed"
@@ -38,6 +40,7 @@ if [ "$(id -u)" -eq 0 ]; then
     setpriv --reuid=65534 --regid=65534 --clear-groups "$DOSATOR" "${DOSE[@]}" --out "$PWD/locked/trace.h5"
   mkdir readonly
   if unshare -m true 2>/dev/null; then
+    # shellcheck disable=SC2016 # "$1" and "$@" are the inner sh's
     expect_refusal read-only "$PWD/readonly" "Read-only file system" \
       unshare -m sh -c 'mount -t tmpfs -o ro tmpfs "$1" && shift && exec "$@"' sh "$PWD/readonly" \
       "$DOSATOR" "${DOSE[@]}" --out "$PWD/readonly/trace.h5"

@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Shared by the dose fault scripts (sourced; not a test itself): a tiny bed and a short dosing run that take
 # seconds, and helpers. Expects $DOSATOR (the program) and the current folder to be the scratch folder.
 
