@@ -73,12 +73,8 @@ void plan_point(const Study& s, const std::string& point, const std::vector<doub
               std::to_string(x.threads)};
     for (const std::string& set : run_sets)
       t.argv.insert(t.argv.end(), {"--set", set});
-    const bool same = x.reuse && tasks[static_cast<std::size_t>(bed_index)].state == TaskState::reused &&
-                      written_from(t.output, configuration_text(run.config, run_sets));
-    if (same && complete_trace(t.output))
-      t.state = TaskState::reused;
-    else if (same && fs::exists(t.output.string() + ".checkpoint.h5"))
-      t.argv.emplace_back("--resume");
+    reuse_or_resume(t, configuration_text(run.config, run_sets),
+                    x.reuse && tasks[static_cast<std::size_t>(bed_index)].state == TaskState::reused);
     tasks.push_back(t);
   }
 }

@@ -92,7 +92,20 @@ bool written_from(const fs::path& output, const std::string& config) {
 }
 
 bool complete_trace(const fs::path& trace) {
-  return fs::exists(trace) && !fs::exists(fs::path(trace.string() + ".checkpoint.h5"));
+  if (!fs::exists(trace) || fs::exists(fs::path(trace.string() + ".checkpoint.h5"))) return false;
+  try {
+    return !h5::File::open(trace).has_attribute("partial"); // the copy of a checkpoint's partial trace
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+void reuse_or_resume(Task& dose, const std::string& config, bool allowed) {
+  if (!allowed) return;
+  if (written_from(dose.output, config) && complete_trace(dose.output))
+    dose.state = TaskState::reused;
+  else if (written_from(dose.output.string() + ".checkpoint.h5", config)) // it holds the config, state, trace
+    dose.argv.emplace_back("--resume");
 }
 
 namespace {

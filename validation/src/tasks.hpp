@@ -38,8 +38,13 @@ std::string log_tail(const std::filesystem::path& log, std::size_t lines);
 // True if `output` (a bed or trace file) exists and was written from this configuration (same keys and
 // values, comments and number layout aside: same_configuration, io/config.hpp).
 bool written_from(const std::filesystem::path& output, const std::string& config);
-// A dose's trace is complete once its checkpoint is gone (the dose removes it at the end).
+// A dose's trace is complete once its checkpoint is gone (the dose removes it at the end) and it is not
+// marked "partial".
 bool complete_trace(const std::filesystem::path& trace);
+// A dose task (argv ends with its options) on a bed that is not recomputed (`allowed`): reused when its trace
+// is complete and written from `config`, resumed (--resume appended) when its checkpoint was written from it
+// (the dose itself checks the checkpoint against the bed's content).
+void reuse_or_resume(Task& dose, const std::string& config, bool allowed);
 
 // Runs the tasks, at most `jobs` at once: beds first, then the ready runs, the most expensive first. SIGINT
 // and SIGTERM (handled while it runs) stop the running children, which write checkpoints. Returns false if
