@@ -73,6 +73,15 @@ Subcommand add_validate(CLI::App& app) {
   validate->add_flag("--fresh", vo.fresh, "recreate every bed and trace (overrides the manifest's reuse)");
   validate->add_flag("--dry-run", vo.dry_run, "print the commands and the cost estimate, run nothing");
   validate->add_flag("--verbose", vo.verbose, "list every dataset in comparisons");
+  validate
+      ->add_option("--ensemble", vo.ensemble,
+                   "ensemble consistency test: N members per engine (distinct bed seeds) against --against")
+      ->check(CLI::Range(2, 1000));
+  validate->add_option("--against", vo.against, "the other dosator program of an --ensemble test")
+      ->check(CLI::ExistingFile);
+  validate
+      ->add_option("--alpha", vo.alpha, "family-wise false-alarm rate of an --ensemble test (default 0.01)")
+      ->check(CLI::Range(1e-6, 0.5));
   return {validate, [a] { return run_validate(*a); }};
 }
 

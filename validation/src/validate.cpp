@@ -9,6 +9,7 @@
 #include "dosator/io/trace_file.hpp"
 #include "dosator/validation/suite.hpp"
 #include "dosator/validation/table4.hpp"
+#include "ensemble_run.hpp"
 #include "report_files.hpp"
 #include "tasks.hpp"
 #include "text.hpp"
@@ -218,6 +219,8 @@ int run_validation(const ValidateOptions& o) {
   const Suite suite = load_suite(manifest);
   const std::vector<RunEntry> runs = select_runs(suite, o.runs, o.model);
   const Settings s = settle(suite, o);
+  if (o.ensemble > 0)
+    return run_ensemble(suite, runs, o, EnsembleSettings{s.work, s.program, s.threads, !o.fresh});
   std::vector<Task> tasks = plan_tasks(suite, runs, o, s);
   print_plan(suite, runs, tasks, o, s);
   if (o.dry_run) {

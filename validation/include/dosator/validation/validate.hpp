@@ -28,6 +28,11 @@ struct ValidateOptions {
   bool verbose = false;
   std::optional<Tolerance> tolerance; // overrides the manifest
   std::vector<std::string> sets;      // --set for every dose run
+  // Ensemble consistency test (ensemble.hpp): `ensemble` members per engine (distinct bed seeds 1001...),
+  // this program against `against`, at family-wise false-alarm rate `alpha`. 0 = the usual comparison.
+  int ensemble = 0;
+  std::filesystem::path against;
+  double alpha = 0.01;
 };
 
 // Runs the suite; returns the exit code (0 all passed / written, 1 a comparison failed or a run failed,
