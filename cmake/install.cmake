@@ -23,7 +23,8 @@ install(TARGETS ${DOSATOR_EXPORTED_TARGETS} EXPORT dosator-targets
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS dosator RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # `dosator plot` finds its script beside an installed program (engine/app/plot.cpp).
-install(FILES ${PROJECT_SOURCE_DIR}/engine/scripts/plot_trace.py ${PROJECT_SOURCE_DIR}/engine/scripts/plot_effects.py DESTINATION ${CMAKE_INSTALL_DATADIR}/dosator/scripts)
+install(FILES ${PROJECT_SOURCE_DIR}/engine/scripts/plot_trace.py ${PROJECT_SOURCE_DIR}/engine/scripts/plot_effects.py
+        ${PROJECT_SOURCE_DIR}/engine/scripts/plot_study.py DESTINATION ${CMAKE_INSTALL_DATADIR}/dosator/scripts)
 foreach(dir engine analytic verification validation)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/include/dosator)
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/include/dosator DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

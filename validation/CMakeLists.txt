@@ -50,3 +50,9 @@ add_test(NAME validation.calibrate_small
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/calibrate_small.sh $<TARGET_FILE:dosator>
                  ${CMAKE_CURRENT_BINARY_DIR}/calibrate-small)
 set_tests_properties(validation.calibrate_small PROPERTIES LABELS validation TIMEOUT 600 PROCESSORS 2)
+
+# `dosator study` end to end on a small sweep (validation/studies/ci_gap: one bed, three doses of ci run 1).
+add_test(NAME validation.study_small
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/study_small.sh $<TARGET_FILE:dosator>
+                 ${CMAKE_CURRENT_BINARY_DIR}/study-small)
+set_tests_properties(validation.study_small PROPERTIES LABELS validation TIMEOUT 600 PROCESSORS 2)

@@ -5,8 +5,6 @@
 #include "text.hpp"
 #include "toml_reading.hpp"
 
-#include <array>
-#include <charconv>
 #include <cmath>
 #include <set>
 
@@ -29,22 +27,11 @@ double Factor::coded(double v) const {
   return 2.0 * (v - low) / (high - low) - 1.0;
 }
 
-namespace {
-
-// The shortest text that reads back as exactly `v` (std::to_chars): 0.3, not 0.29999999999999999.
-std::string shortest_text(double v) {
-  std::array<char, 32> buffer{};
-  const auto end = std::to_chars(buffer.data(), buffer.data() + buffer.size(), v).ptr;
-  return std::string(buffer.data(), end);
-}
-
-} // namespace
-
 std::vector<std::string> point_sets(const Study& s, const std::vector<double>& coded, bool bed) {
   std::vector<std::string> sets = bed ? s.bed_sets : s.run_sets;
   for (std::size_t i = 0; i < s.factors.size(); ++i) {
     const Factor& f = s.factors[i];
-    if (bed ? f.to_bed : f.to_run) sets.push_back(f.key + "=" + shortest_text(f.natural(coded[i])));
+    if (bed ? f.to_bed : f.to_run) sets.push_back(f.key + "=" + shortest_number(f.natural(coded[i])));
   }
   return sets;
 }

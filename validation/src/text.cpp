@@ -2,6 +2,8 @@
 
 #include "dosator/error.hpp"
 
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -9,6 +11,12 @@
 #include <sstream>
 
 namespace dosator::validation {
+
+std::string shortest_number(double v) {
+  std::array<char, 32> buffer{};
+  const auto end = std::to_chars(buffer.data(), buffer.data() + buffer.size(), v).ptr;
+  return std::string(buffer.data(), end);
+}
 
 std::string strprintf(const char* format, ...) {
   char buffer[512];

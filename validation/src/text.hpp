@@ -13,6 +13,8 @@ std::string trim(const std::string& s);
 std::vector<std::string> split(const std::string& s, char sep);
 // A finite number that fills `text` entirely; InputError naming `where` otherwise.
 double parse_number(const std::string& text, const std::string& where);
+// The shortest text that reads back as exactly `v` (std::to_chars): 0.3, not 0.29999999999999999.
+std::string shortest_number(double v);
 // Concatenation without temporaries (error messages built inside loops).
 std::string cat(std::initializer_list<std::string_view> parts);
 

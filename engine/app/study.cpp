@@ -1,0 +1,63 @@
+// dosator study: the thesis' process studies (Section 4, Figs. 13-22; validation/studies/README.md), run by
+// dosator_validation.
+#include "scripts.hpp"
+#include "subcommand.hpp"
+
+#include "dosator/validation/study.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <spawn.h>
+#include <stdexcept>
+#include <string>
+#include <sys/wait.h>
+#include <vector>
+
+extern char** environ; // NOLINT: POSIX
+
+namespace dosator::app {
+
+namespace {
+
+// python3 plot_study.py SUMMARY_CSV --out DIR TRACE..., as an argument list (no shell).
+void plot_study(const std::filesystem::path& csv, const std::vector<std::filesystem::path>& traces,
+                const std::filesystem::path& dir) {
+  const std::string script = script_path("plot_study.py").string();
+  std::vector<std::string> argv{"/usr/bin/python3", script, csv.string(), "--out", dir.string()};
+  for (const auto& t : traces)
+    argv.push_back(t.string());
+  std::vector<char*> args;
+  for (std::string& a : argv)
+    args.push_back(a.data());
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, argv[0].c_str(), nullptr, nullptr, args.data(), environ) != 0)
+    throw std::runtime_error("cannot start " + argv[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error(script + " failed");
+}
+
+} // namespace
+
+Subcommand add_study(CLI::App& app) {
+  auto o = std::make_shared<validation::StudyOptions>();
+  CLI::App* c =
+      app.add_subcommand("study", "A process study of the thesis' Section 4: one key (or coupled keys) "
+                                  "swept around a base run (validation/studies/README.md)");
+  c->add_option("STUDY", o->study, "study file (TOML)")->required()->check(CLI::ExistingFile);
+  c->add_option("--work", o->work, "folder for the beds, traces and logs (default out/study/<name>)");
+  c->add_option("--report", o->report, "report folder (default <work>/report)");
+  c->add_option("--jobs", o->jobs, "points computed at once (child processes)")->check(CLI::PositiveNumber);
+  c->add_option("--threads", o->threads, "threads per job (0: cores / jobs)")->check(CLI::NonNegativeNumber);
+  c->add_flag("--dry-run", o->dry_run, "print the points and the commands, run nothing");
+  c->add_flag("--fresh", o->fresh, "recompute every point (default: reuse finished ones)");
+  return {c, [o] {
+            o->plot = &plot_study;
+            return validation::run_sweep_study(*o);
+          }};
+}
+
+} // namespace dosator::app
