@@ -1,6 +1,8 @@
 #include "dosator/io/hdf5.hpp"
 
+#include "dosator/error.hpp"
 #include "dosator/io/atomic_file.hpp"
+#include "dosator/io/seal.hpp"
 
 #include <hdf5.h>
 
@@ -20,6 +22,12 @@ namespace {
 
 void ensure_initialised() {
   static const bool done = [] {
+    // No H5close at exit: our handles are RAII objects that close in order (objects, then their file), and a
+    // library shut down by atexit before them -- or one that still holds a file whose close failed, which
+    // HDF5 1.10's H5F_term_package dereferences after freeing (a segfault at exit) -- must never be reached.
+    // Every file we write is in memory until its sealed image is written (File::create), so at exit there
+    // is nothing of ours left to flush.
+    H5dont_atexit();
     if (H5open() < 0) throw Error("HDF5: cannot initialise the library");
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // errors become exceptions, not stderr noise
     return true;
@@ -526,26 +534,80 @@ std::vector<std::string> Group::link_names() const {
   return names;
 }
 
-File File::create(const std::filesystem::path& path, const std::string& display) {
+File File::create(const std::string& name) {
   ensure_initialised();
-  const std::string name = display.empty() ? path.string() : display;
   const Handle owner(-1, name, "/");
   Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), owner, "cannot create the file access properties");
+  // In memory, grown in 4 MiB steps, never written by HDF5 (no backing store): see the header.
+  check(H5Pset_fapl_core(fapl.id(), std::size_t{1} << 22, 0), owner, "cannot select the memory driver");
   // v1.8+ object headers and superblock carry checksums (corrupted metadata is detected); still readable
   // by HDF5 1.10. SEMI: closing fails (instead of silently staying open) while objects are open.
   check(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V18, H5F_LIBVER_V110), owner,
         "cannot set the format version");
   check(H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_SEMI), owner, "cannot set the close degree");
-  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id());
-  if (id < 0) owner.fail("cannot create " + path.string());
+  Handle fcpl = checked(H5Pcreate(H5P_FILE_CREATE), owner, "cannot create the file creation properties");
+  check(H5Pset_userblock(fcpl.id(), seal::block_size), owner, "cannot reserve the user block for the seal");
+  const hid_t id = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
+  if (id < 0) owner.fail("cannot create the file in memory");
   return File(id, name, "/");
 }
 
-File File::open(const std::filesystem::path& path) {
-  ensure_initialised();
+namespace {
+
+// Bob Jenkins' lookup3 hashlittle() with initial value 0, byte by byte as HDF5's H5_checksum_lookup3: the
+// checksum of HDF5's version 2 superblock (HDF5 File Format Specification, "Superblock", "Checksum").
+std::uint32_t lookup3(const unsigned char* k, std::size_t length) {
+  auto rot = [](std::uint32_t x, int r) { return (x << r) | (x >> (32 - r)); };
+  auto word = [](const unsigned char* p) {
+    return std::uint32_t{p[0]} | std::uint32_t{p[1]} << 8 | std::uint32_t{p[2]} << 16 |
+           std::uint32_t{p[3]} << 24;
+  };
+  std::uint32_t a = 0xdeadbeef + static_cast<std::uint32_t>(length), b = a, c = a;
+  for (; length > 12; length -= 12, k += 12) {
+    a += word(k), b += word(k + 4), c += word(k + 8);
+    a -= c, a ^= rot(c, 4), c += b, b -= a, b ^= rot(a, 6), a += c, c -= b, c ^= rot(b, 8), b += a;
+    a -= c, a ^= rot(c, 16), c += b, b -= a, b ^= rot(a, 19), a += c, c -= b, c ^= rot(b, 4), b += a;
+  }
+  if (length == 0) return c;
+  unsigned char tail[12] = {};
+  std::memcpy(tail, k, length);
+  a += word(tail), b += word(tail + 4), c += word(tail + 8);
+  c ^= b, c -= rot(b, 14), a ^= c, a -= rot(c, 11), b ^= a, b -= rot(a, 25), c ^= b, c -= rot(b, 16);
+  a ^= c, a -= rot(c, 4), b ^= a, b -= rot(a, 14), c ^= b, c -= rot(b, 24);
+  return c;
+}
+
+// H5Fget_file_image of HDF5 1.10 stores a wrong checksum in a version 2 superblock (the bytes it covers are
+// right: the image then fails to open with "incorrect metadata checksum"); it is computed again here. The
+// superblock: signature, version, offset and length sizes, flags (12 bytes), four addresses, checksum.
+void repair_superblock_checksum(std::vector<unsigned char>& image, std::size_t at, const Handle& owner) {
+  if (image.size() < at + 12 || image[at + 8] < 2) return; // versions 0 and 1 carry no checksum
+  const std::size_t covered = 12 + 4 * std::size_t{image[at + 9]};
+  if (image.size() < at + covered + 4) owner.fail("the file image has a short superblock");
+  const std::uint32_t sum = lookup3(image.data() + at, covered);
+  for (int k = 0; k < 4; ++k)
+    image[at + covered + k] = static_cast<unsigned char>(sum >> (8 * k));
+}
+
+} // namespace
+
+std::vector<unsigned char> File::close_to_image() {
+  if (H5Fflush(id(), H5F_SCOPE_LOCAL) < 0) fail("cannot flush");
+  // The image starts at the superblock: the user block, zero, is put in front of it.
+  const ssize_t size = H5Fget_file_image(id(), nullptr, 0);
+  if (size < 0) fail("cannot read the file image");
+  std::vector<unsigned char> image(seal::block_size + static_cast<std::size_t>(size));
+  if (H5Fget_file_image(id(), image.data() + seal::block_size, static_cast<std::size_t>(size)) != size)
+    fail("cannot read the file image");
+  close();
+  repair_superblock_checksum(image, seal::block_size, *this);
+  return image;
+}
+
+namespace {
+
+File open_hdf5(const std::filesystem::path& path) {
   const Handle owner(-1, path.string(), "/");
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) owner.fail("no such file");
   const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
   if (is_hdf5 == 0) owner.fail("not an HDF5 file");
   if (is_hdf5 < 0) owner.fail("cannot read the file");
@@ -554,16 +616,195 @@ File File::open(const std::filesystem::path& path) {
   return File(id, path.string(), "/");
 }
 
+} // namespace
+
+seal::Verdict seal_verdict(const std::filesystem::path& path) {
+  const Handle owner(-1, path.string(), "/");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) owner.fail("no such file");
+  try {
+    return seal::check(path);
+  } catch (const std::runtime_error& e) {
+    throw Error(e.what());
+  }
+}
+
+File File::open(const std::filesystem::path& path) {
+  ensure_initialised();
+  const seal::Verdict v = seal_verdict(path);
+  // The file could be replaced between the check and H5Fopen; dosator's writers replace files by rename
+  // only, so a reader sees the checked file or a complete sealed one.
+  if (v.state != seal::State::sealed) throw Error(path.string() + ": " + v.reason);
+  return open_hdf5(path);
+}
+
+File File::open_unsealed(const std::filesystem::path& path) {
+  ensure_initialised();
+  const seal::Verdict v = seal_verdict(path);
+  if (v.state != seal::State::unsealed)
+    throw Error(path.string() + ": " + (v.state == seal::State::sealed ? "already sealed" : v.reason));
+  return open_hdf5(path);
+}
+
+// ---- reading and copying everything (dosator seal) --------------------------------------------------------
+
+namespace {
+
+// The elements of an attribute or dataset as raw bytes of their own type: reading them runs HDF5's
+// checksums and filters; variable-length data is given back to the library after.
+class RawValues {
+public:
+  RawValues(const Handle& owner, hid_t type, hid_t space, std::uint64_t byte_limit)
+      : type_(type), space_(space) {
+    const hssize_t points = H5Sget_simple_extent_npoints(space);
+    const std::size_t size = H5Tget_size(type);
+    if (points < 0 || size == 0) owner.fail("cannot read the dataspace or type");
+    const auto n = static_cast<std::uint64_t>(points);
+    if (n > byte_limit / size)
+      owner.fail("declares " + std::to_string(n) + " elements, more than the file can hold");
+    bytes_.resize(n * size);
+    variable_ = H5Tdetect_class(type, H5T_VLEN) > 0 || H5Tis_variable_str(type) > 0;
+  }
+  ~RawValues() {
+    if (variable_ && read_) H5Dvlen_reclaim(type_, space_, H5P_DEFAULT, bytes_.data());
+  }
+  RawValues(const RawValues&) = delete;
+  RawValues& operator=(const RawValues&) = delete;
+  void* data() { return bytes_.data(); }
+  void mark_read() { read_ = true; }
+
+private:
+  hid_t type_, space_;
+  std::vector<unsigned char> bytes_;
+  bool variable_ = false, read_ = false;
+};
+
+// Deflate expands at most 1032:1 (zlib's technical details); a dataset that claims more data than that
+// times the file size is damaged, and is refused before a huge allocation.
+std::uint64_t data_limit(const File& f) {
+  hsize_t size = 0;
+  if (H5Fget_filesize(f.id(), &size) < 0) f.fail("cannot read the file size");
+  return 1032 * static_cast<std::uint64_t>(size) + (std::uint64_t{1} << 20);
+}
+
+void read_attributes(const Handle& object, std::uint64_t limit) {
+  H5O_info_t info;
+  check(H5Oget_info2(object.id(), &info, H5O_INFO_NUM_ATTRS), object, "cannot read the object header");
+  for (hsize_t k = 0; k < info.num_attrs; ++k) {
+    Handle attr =
+        checked(H5Aopen_by_idx(object.id(), ".", H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT),
+                object, "cannot open attribute " + std::to_string(k));
+    Handle type = checked(H5Aget_type(attr.id()), object, "cannot read the type of an attribute");
+    Handle space = checked(H5Aget_space(attr.id()), object, "cannot read the dataspace of an attribute");
+    RawValues values(object, type.id(), space.id(), limit);
+    check(H5Aread(attr.id(), type.id(), values.data()), object, "cannot read an attribute");
+    values.mark_read();
+  }
+}
+
+void read_dataset_raw(const Handle& d, std::uint64_t limit) {
+  Handle type = checked(H5Dget_type(d.id()), d, "cannot read the type");
+  Handle space = checked(H5Dget_space(d.id()), d, "cannot read the dataspace");
+  RawValues values(d, type.id(), space.id(), limit);
+  check(H5Dread(d.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), d, "cannot read");
+  values.mark_read();
+}
+
+struct Visit {
+  const File* file;
+  std::uint64_t limit;
+  std::string error;
+};
+
+herr_t read_visited(hid_t root, const char* name, const H5O_info_t* info, void* data) {
+  auto* v = static_cast<Visit*>(data);
+  try {
+    const std::string object = std::string(name) == "." ? "/" : "/" + std::string(name);
+    Handle o(H5Oopen(root, name, H5P_DEFAULT), v->file->file(), object);
+    if (!o.valid()) o.fail("cannot open");
+    if (info->type == H5O_TYPE_DATASET) read_dataset_raw(o, v->limit);
+    read_attributes(o, v->limit);
+    o.close();
+  } catch (const Error& e) {
+    v->error = e.what();
+    return -1;
+  }
+  return 0;
+}
+
+} // namespace
+
+void read_every_object(const File& f) {
+  Visit v{&f, data_limit(f), {}};
+  const herr_t status = H5Ovisit2(f.id(), H5_INDEX_NAME, H5_ITER_INC, read_visited, &v, H5O_INFO_BASIC);
+  if (!v.error.empty()) throw Error(v.error);
+  if (status < 0) f.fail("cannot visit the objects of the file");
+}
+
+void copy_contents(const File& from, const File& to) {
+  std::vector<std::string> names;
+  auto collect = [](hid_t, const char* n, const H5L_info_t* info, void* data) -> herr_t {
+    if (info->type != H5L_TYPE_HARD) return -1; // soft and external links are not copied
+    static_cast<std::vector<std::string>*>(data)->emplace_back(n);
+    return 0;
+  };
+  hsize_t position = 0;
+  check(H5Literate(from.id(), H5_INDEX_NAME, H5_ITER_INC, &position, collect, &names), from,
+        "cannot list the members (only hard links can be sealed)");
+  for (const std::string& name : names)
+    check(H5Ocopy(from.id(), name.c_str(), to.id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), from,
+          "cannot copy /" + name);
+  const std::uint64_t limit = data_limit(from);
+  for (const std::string& name : from.attribute_names()) {
+    Handle attr =
+        checked(H5Aopen(from.id(), name.c_str(), H5P_DEFAULT), from, "cannot open attribute '" + name + "'");
+    Handle type = checked(H5Aget_type(attr.id()), from, "cannot read the type of attribute '" + name + "'");
+    Handle space =
+        checked(H5Aget_space(attr.id()), from, "cannot read the dataspace of attribute '" + name + "'");
+    RawValues values(from, type.id(), space.id(), limit);
+    check(H5Aread(attr.id(), type.id(), values.data()), from, "cannot read attribute '" + name + "'");
+    values.mark_read();
+    Handle copy = checked(H5Acreate2(to.id(), name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT),
+                          to, "cannot create attribute '" + name + "'");
+    check(H5Awrite(copy.id(), type.id(), values.data()), to, "cannot write attribute '" + name + "'");
+    copy.close();
+  }
+}
+
 } // namespace h5
 
 // ---- atomic writing ---------------------------------------------------------------------------------------
 
 void write_hdf5_atomically(const std::filesystem::path& path, const std::function<void(h5::File&)>& write) {
   replace_file_atomically(path, [&](const std::filesystem::path& tmp) {
-    h5::File f = h5::File::create(tmp, path.string());
-    write(f);
-    f.close();
+    std::vector<unsigned char> image;
+    {
+      h5::File f = h5::File::create(path.string());
+      write(f);
+      image = f.close_to_image();
+    }
+    seal::seal_image(image);
+    seal::write_bytes(tmp, image, path.string());
   });
+}
+
+bool seal_hdf5_file(const std::filesystem::path& path) {
+  try {
+    if (h5::seal_verdict(path).state == seal::State::sealed) {
+      h5::read_every_object(h5::File::open(path));
+      return false;
+    }
+    h5::read_every_object(h5::File::open_unsealed(path));
+    write_hdf5_atomically(path, [&](h5::File& f) {
+      h5::File source = h5::File::open_unsealed(path);
+      h5::copy_contents(source, f);
+      source.close();
+    });
+    h5::read_every_object(h5::File::open(path));
+  } catch (const h5::Error& e) {
+    throw InputError(e.what());
+  }
+  return true;
 }
 
 } // namespace dosator

@@ -4,12 +4,13 @@
 //
 // Every HDF5 failure becomes an h5::Error naming the file and the object (HDF5's own error printing is
 // switched off). write_hdf5_atomically builds a file through atomic_file.hpp: `path` is replaced only by a
-// complete file.
+// complete, sealed file; File::open reads only files whose seal is intact (seal.hpp).
 //
 // This header does not include <hdf5.h> (HDF5 is a private dependency of dosator_io): identifiers are held
 // as std::int64_t (hid_t in HDF5 >= 1.10).
 #pragma once
 #include "dosator/core/vec3.hpp"
+#include "dosator/io/seal.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -138,20 +139,49 @@ public:
 class File : public Group {
 public:
   File() = default;
-  // Creates (truncates) `path`. `display` names the file in messages (e.g. the final name of a temporary
-  // file); empty = path. Closing fails if an object of the file is still open (H5F_CLOSE_SEMI).
-  static File create(const std::filesystem::path& path, const std::string& display = {});
-  // Opens an existing file read-only.
+  // Creates a new, empty file in memory (HDF5's core driver) with a seal::block_size user block; `name`
+  // names it in messages. Nothing reaches the disk here: write_hdf5_atomically writes the sealed image with
+  // plain write(2), so that a full disk is one clean error and never a failing H5Fclose (after which HDF5
+  // 1.10 keeps a half-closed file that crashes the library's shutdown at exit, in H5F__close_cb).
+  static File create(const std::string& name);
+  // Opens a sealed file read-only. The seal (seal.hpp) is checked with plain file I/O first: a file that is
+  // damaged, truncated, not sealed or not HDF5 is refused (Error naming the file and the reason) before the
+  // HDF5 library parses any of it.
   static File open(const std::filesystem::path& path);
+  // Opens a plain HDF5 file that has no seal (for `dosator seal`); Error if it has one or is not HDF5.
+  static File open_unsealed(const std::filesystem::path& path);
+  // The bytes of a file made by create(), which is closed (every object of it must be closed before).
+  std::vector<unsigned char> close_to_image();
   using Group::Group;
 };
 
+// Reads every dataset (all elements, whatever their type) and every attribute of `f` through the HDF5
+// library, so that each checksum (Fletcher-32 of chunks, of v2 object headers) and each filter is
+// exercised: Error naming the first object that cannot be read.
+void read_every_object(const File& f);
+
+// Copies every member of the root group of `from` (H5Ocopy: datasets keep their types, chunking, filters
+// and attributes; groups their creation order) and every root attribute into `to`.
+void copy_contents(const File& from, const File& to);
+
 } // namespace h5
 
-// Writes an HDF5 file atomically (replace_file_atomically, atomic_file.hpp): `write` fills a new file created
-// at a temporary path, which is then closed, flushed to disk and renamed over `path`. On any exception the
-// temporary file is removed, `path` is untouched and the exception propagates. All handles opened by
-// `write` must be closed when it returns.
+namespace h5 {
+// The seal of `path` (seal::check); Error when it is not a regular file or cannot be read.
+seal::Verdict seal_verdict(const std::filesystem::path& path);
+} // namespace h5
+
+// Writes a sealed HDF5 file atomically (replace_file_atomically, atomic_file.hpp): `write` fills a new file
+// in memory (File::create), which is closed, sealed (seal.hpp) and written to a temporary path, flushed to
+// disk and renamed over `path`. On any exception -- std::runtime_error "<path>: cannot write <temporary>: No
+// space left on device" for a full disk -- the temporary file is removed, `path` is untouched and the
+// exception propagates. All handles opened by `write` must be closed when it returns.
 void write_hdf5_atomically(const std::filesystem::path& path, const std::function<void(h5::File&)>& write);
+
+// `dosator seal`: a plain HDF5 file at `path` is read object by object (read_every_object), rewritten
+// atomically as a sealed file with the same content (copy_contents) and read back; returns true. A file
+// sealed already is verified (seal and every object) and left as it is; returns false. InputError naming
+// the file and the reason for a damaged, foreign or unreadable file.
+bool seal_hdf5_file(const std::filesystem::path& path);
 
 } // namespace dosator
