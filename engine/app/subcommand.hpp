@@ -26,13 +26,14 @@ Subcommand add_import_liggghts(CLI::App& app);
 Subcommand add_export_liggghts(CLI::App& app);
 Subcommand add_step(CLI::App& app);
 Subcommand add_validate(CLI::App& app);
+Subcommand add_seal(CLI::App& app);
 #ifdef DOSATOR_HAVE_VERIFY
 Subcommand add_verify(CLI::App& app);
 #endif
 
 inline const std::array subcommands = {
     &add_contact,         &add_bed,  &add_dose,     &add_export, &add_plot, &add_import_liggghts,
-    &add_export_liggghts, &add_step, &add_validate,
+    &add_export_liggghts, &add_step, &add_validate, &add_seal,
 #ifdef DOSATOR_HAVE_VERIFY
     &add_verify,
 #endif
