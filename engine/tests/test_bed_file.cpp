@@ -11,7 +11,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <string>
 
@@ -25,10 +27,24 @@ class BedFileTest : public test::ScratchDirTest {};
 using test::small_bed;
 using test::thrown;
 
+// small_bed()'s particles made again of `density` (masses and inverses as Particles::add computes them).
+Simulation::State made_of(Simulation::State s, double density) {
+  const Particles& p = s.particles;
+  Particles q;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    q.add(p.position[i], p.radius[i], density, p.material[i], p.velocity[i], p.angular_velocity[i]);
+  q.force = p.force;
+  q.torque = p.torque;
+  q.id = p.id;
+  q.next_id = p.next_id;
+  s.particles = std::move(q);
+  return s;
+}
+
 // Every field set, numbers that a short decimal would not round-trip.
 BedFile full_bed_file() {
   BedFile b;
-  b.state = small_bed().state();
+  b.state = made_of(small_bed().state(), 1539.0 + 1.0 / 7.0);
   b.box_x = 1.5e-3 + 0x1p-60;
   b.box_y = 1.5e-3 - 0x1p-61;
   b.bed_height = 1.0e-3 / 3.0;
@@ -199,5 +215,76 @@ TEST_F(BedFileTest, BadValuesAreNamed) {
   // Not a state file at all: read_state's own message.
   test::spit(dir / "text.h5", "not hdf5");
   EXPECT_NE(thrown([&] { (void)read_bed_file(dir / "text.h5"); }).find((dir / "text.h5").string()),
+            std::string::npos);
+}
+
+// Semantic checks (io/state_checks.hpp) after the seal: a bed whose particles no simulation could have made
+// is refused, naming the file, the field, the index, the id and the value. Each case changes one particle
+// of a consistent bed (small_bed: 147 particles of the default density 1539 kg/m^3 in a 1.5 mm box).
+TEST_F(BedFileTest, ImpossibleParticlesAreRefusedByName) {
+  const Simulation::State good = small_bed().state();
+  const std::size_t k = 17; // any particle
+  const std::string id = std::to_string(good.particles.id[k]);
+  const std::map<std::string, double> numbers = kRequired;
+  auto refused = [&](const std::function<void(Particles&)>& change,
+                     std::map<std::string, std::string> text = {}) {
+    Simulation::State s = good;
+    change(s.particles);
+    text["model"] = "luding";
+    write_state(dir / "bad.h5", s, text, numbers);
+    return thrown([&] { (void)read_bed_file(dir / "bad.h5"); });
+  };
+  const std::string at = (dir / "bad.h5").string() + ": /particles/";
+  auto expect_named = [&](const std::string& msg, const std::string& field, const std::string& why) {
+    EXPECT_EQ(msg.rfind(at + field + "[" + std::to_string(k) + "] (id " + id + ") = ", 0), 0u) << msg;
+    EXPECT_NE(msg.find(why), std::string::npos) << msg;
+  };
+  EXPECT_EQ(refused([](Particles&) {}), "(no InputError)"); // the unchanged bed is fine
+  expect_named(refused([&](Particles& p) { p.position[k].x = std::nan(""); }), "position", "not finite");
+  expect_named(refused([&](Particles& p) { p.position[k].y = 2.0; }), "position", "outside the periodic box");
+  expect_named(refused([&](Particles& p) { p.position[k].x = -0.5e-3; }), "position",
+               "outside the periodic box");
+  expect_named(refused([&](Particles& p) { p.position[k].z = 0.0; }), "position", "at or below the floor");
+  // A bed of `dosator bed` (kind "bed", a config, not imported or stepped) was trimmed at its height ...
+  const std::map<std::string, std::string> made = {{"kind", "bed"}, {"config", "seed = 1\n"}};
+  expect_named(refused([&](Particles& p) { p.position[k].z = 1.01e-3; }, made), "position",
+               "above the bed height");
+  // ... an imported one need not be.
+  EXPECT_EQ(
+      refused([&](Particles& p) { p.position[k].z = 1.01e-3; }, {{"kind", "bed"}, {"source", "/a.data"}}),
+      "(no InputError)");
+  expect_named(refused([&](Particles& p) { p.radius[k] = -p.radius[k]; }), "radius", "not positive");
+  expect_named(refused([&](Particles& p) { p.mass[k] = 0.0; }), "mass", "not positive");
+  // A mass of another density: 1e-9 relative is far outside 1e-12.
+  expect_named(refused([&](Particles& p) { p.mass[k] *= 1.0 + 1e-9; }), "mass",
+               "not density x 4/3 pi radius^3");
+  expect_named(refused([&](Particles& p) { p.inverse_mass[k] *= 2.0; }), "inverse_mass", "1 / mass");
+  expect_named(refused([&](Particles& p) { p.inverse_inertia[k] = 0.0; }), "inverse_inertia", "2/5");
+  expect_named(refused([&](Particles& p) { p.material[k] = 1; }), "material", "undefined");
+  expect_named(refused([&](Particles& p) { p.velocity[k].z = INFINITY; }), "velocity", "not finite");
+  const std::string next = std::to_string(good.particles.next_id);
+  EXPECT_EQ(refused([&](Particles& p) { p.id[k] = p.next_id; }), at + "id[" + std::to_string(k) + "] (id " +
+                                                                     next + ") = " + next +
+                                                                     ": not below next_id = " + next);
+  // Two particles of one id: the later index is named.
+  Simulation::State twice = good;
+  twice.particles.id[k] = twice.particles.id[3];
+  write_state(dir / "twice.h5", twice, {{"model", "luding"}}, numbers);
+  EXPECT_EQ(thrown([&] { (void)read_bed_file(dir / "twice.h5"); }),
+            (dir / "twice.h5").string() + ": /particles/id[" + std::to_string(k) + "] (id " +
+                std::to_string(good.particles.id[3]) + ") = " + std::to_string(good.particles.id[3]) +
+                ": repeated (also particle 3)");
+}
+
+// A fixed particle (inverse mass and inertia 0, Particles::add) is a valid particle of a bed.
+TEST_F(BedFileTest, FixedParticlesPassTheChecks) {
+  Simulation::State s = small_bed().state();
+  s.particles.inverse_mass[5] = 0.0;
+  s.particles.inverse_inertia[5] = 0.0;
+  write_state(dir / "fixed.h5", s, {{"model", "luding"}}, kRequired);
+  EXPECT_EQ(thrown([&] { (void)read_bed_file(dir / "fixed.h5"); }), "(no InputError)");
+  s.particles.inverse_inertia[5] = 1.0; // but not half fixed
+  write_state(dir / "fixed.h5", s, {{"model", "luding"}}, kRequired);
+  EXPECT_NE(thrown([&] { (void)read_bed_file(dir / "fixed.h5"); }).find("inverse_inertia[5]"),
             std::string::npos);
 }

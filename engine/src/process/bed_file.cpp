@@ -93,7 +93,21 @@ BedFile read_bed_file(const std::filesystem::path& path) {
   b.dt = a.take_number("dt");
   b.other_text = std::move(a.text);
   b.other_numbers = std::move(a.numbers);
+  check_particles(b.state.particles, bed_particle_limits(b, true), path.string());
   return b;
+}
+
+ParticleLimits bed_particle_limits(const BedFile& bed, bool as_stored) {
+  ParticleLimits l;
+  l.box_x = bed.box_x;
+  l.box_y = bed.box_y;
+  l.floor_z = 0.0;
+  l.densities = {bed.density}; // material 0: the particles' (bed_simulation.hpp)
+  // create_bed trims at the height (process/bed.cpp, trim_and_measure); an import may keep particles above
+  // a given --bed-height, and `dosator step` moves them.
+  const bool trimmed = bed.kind == "bed" && !bed.source && !bed.stepped_from && bed.config;
+  if (as_stored && trimmed) l.top_z = bed.bed_height;
+  return l;
 }
 
 void write_bed_file(const std::filesystem::path& path, const BedFile& b) {

@@ -4,6 +4,7 @@
 // the only place that knows the attribute names; the layout on disk is docs/file-formats.md.
 #pragma once
 #include "dosator/core/simulation.hpp"
+#include "dosator/io/state_checks.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -46,8 +47,15 @@ struct BedFile {
 
 // Reads a bed file. InputError naming the file: not a dosator state file, a required attribute missing
 // ("not a dosator bed (attribute 'box_x' is missing)"), a box side, height or density not positive and
-// finite, a seed that is not a non-negative integer, or a number of walls other than one (the floor).
+// finite, a seed that is not a non-negative integer, a number of walls other than one (the floor), or
+// particles that fail check_particles (io/state_checks.hpp) with bed_particle_limits(bed, true).
 BedFile read_bed_file(const std::filesystem::path& path);
+
+// Where the particles of a state in this bed's box may be: the bed's periodic box, above the floor z = 0,
+// one material of the bed's density. With `as_stored`, a bed of `dosator bed` (kind "bed", not imported,
+// not stepped) also has no centre above bed_height (it was trimmed there); a state that evolved from the
+// bed (a dosing checkpoint) has no such top.
+ParticleLimits bed_particle_limits(const BedFile& bed, bool as_stored);
 
 // Writes the bed atomically (write_state); the attribute names and values as read_bed_file reads them.
 void write_bed_file(const std::filesystem::path& path, const BedFile& bed);
