@@ -370,8 +370,8 @@ TEST_F(Hdf5Io, StateRejectsForeignTruncatedCorruptAndInconsistentFiles) {
       EXPECT_NE(std::string(e.what()).find("cut.h5"), std::string::npos) << e.what();
     }
   }
-  // Corrupted blocks (metadata and data are checksummed): an exception, or -- where the block hit unused
-  // space -- the intact state. Never a crash or a silently different state.
+  // Corrupted blocks: the seal (io/seal.hpp) covers every byte of the file, unused space included, so each
+  // one is refused before HDF5 reads it. Never a crash or a silently different state.
   int detected = 0;
   const std::size_t blocks = 40;
   for (std::size_t k = 0; k < blocks; ++k) {
@@ -386,7 +386,7 @@ TEST_F(Hdf5Io, StateRejectsForeignTruncatedCorruptAndInconsistentFiles) {
       ++detected;
     }
   }
-  EXPECT_GT(detected, static_cast<int>(blocks) / 4); // 22 of 40 when written (the rest hit free space)
+  EXPECT_EQ(detected, static_cast<int>(blocks));
 
   // Structurally valid HDF5 but inconsistent contents: rejected before it can reach restore().
   Simulation::State broken = s;
