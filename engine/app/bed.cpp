@@ -1,7 +1,9 @@
-// dosator bed: create a settled powder bed (docs/bed-and-dose.md).
+// dosator bed: create a settled powder bed (docs/bed-and-dose.md). SIGINT / SIGTERM stop the settling at its
+// next check and exit 130 without writing a bed (an unsettled bed is no bed).
 #include "subcommand.hpp"
 
 #include "console.hpp"
+#include "dosator/io/paths.hpp"
 #include "dosator/process/bed.hpp"
 #include "dosator/process/bed_file.hpp"
 
@@ -25,18 +27,26 @@ struct BedArguments {
 };
 
 int run_bed(const BedArguments& a) {
+  check_files({{"BED", a.file}}, {{"--out", a.out}});
   BedConfig c = load_bed_config(a.file, a.sets);
   if (a.threads > 0) c.threads = a.threads;
   c.force_dt = a.force_dt;
   BedReport report;
-  Simulation sim = create_bed(c, report, [&](double t, double rms, double rate) {
+  stop_on_signals();
+  const auto progress = [&](double t, double rms, double rate) {
     if (!a.quiet)
       std::fprintf(
           stderr,
           "dosator bed: t = %7.2f ms, rms speed %.3e m/s (settled below %.1e), %.2f M particle-steps/s%s",
           t * 1e3, rms, c.settle_rms_speed, rate / 1e6, progress_end());
-  });
+  };
+  Simulation sim = create_bed(c, report, progress, &stop_requested());
   if (!a.quiet && progress_on_tty()) std::fprintf(stderr, "\n");
+  if (report.interrupted) {
+    std::fprintf(stderr, "dosator bed: interrupted at t = %.2f ms before the bed settled; %s not written\n",
+                 sim.time() * 1e3, a.out.c_str());
+    return 130;
+  }
   write_bed_file(a.out, make_bed_file(c, report, sim.state()));
   if (!a.quiet) std::cout << report.describe() << "\nbed: " << a.out << "\n";
   return 0;
@@ -50,7 +60,8 @@ Subcommand add_bed(CLI::App& app) {
   bed->add_option("BED", a->file, "bed configuration (TOML)")->required();
   bed->add_option("--out", a->out, "bed file (HDF5)")->required();
   bed->add_option("--set", a->sets, "override a key (repeatable)");
-  bed->add_option("--threads", a->threads, "OpenMP threads (results do not depend on it)");
+  bed->add_option("--threads", a->threads, "OpenMP threads (results do not depend on it; 0: default)")
+      ->check(CLI::Validator(check_threads, "INT>=0"));
   bed->add_flag("--force-dt", a->force_dt, "run even if dt is unsafe");
   bed->add_flag("--quiet", a->quiet, "no progress or report");
   return {bed, [a] { return run_bed(*a); }};

@@ -1,6 +1,7 @@
 // dosator contact: one particle on a wall or on a partner particle (docs/contact-runner.md).
 #include "subcommand.hpp"
 
+#include "dosator/io/paths.hpp"
 #include "dosator/process/contact_runner.hpp"
 
 #include <CLI/CLI.hpp>
@@ -21,6 +22,7 @@ struct ContactArguments {
 };
 
 int run_contact(const ContactArguments& a) {
+  check_files({{"CASE", a.case_file}}, {{"--out", a.out}});
   const ContactCase c = load_contact_case(a.case_file, a.sets);
   const ContactRunResult r = run_contact_case(c, a.force_dt);
   write_contact_trace_csv(a.out, r.rows);

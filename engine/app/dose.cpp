@@ -3,6 +3,7 @@
 #include "subcommand.hpp"
 
 #include "console.hpp"
+#include "dosator/io/paths.hpp"
 #include "dosator/process/dose.hpp"
 
 #include <CLI/CLI.hpp>
@@ -33,6 +34,8 @@ void print_progress(const DoseProgress& p) {
 }
 
 int run_dose(const DoseArguments& a) {
+  check_files({{"RUN", a.file}, {"--bed", a.bed}},
+              {{"--out", a.out}, {"the checkpoint", a.out + ".checkpoint.h5"}});
   DoseConfig c = load_dose_config(a.file, a.sets);
   if (a.threads > 0) c.threads = a.threads;
   c.force_dt = a.force_dt;
@@ -66,7 +69,8 @@ Subcommand add_dose(CLI::App& app) {
   dose->add_option("--bed", a->bed, "bed file written by `dosator bed`")->required();
   dose->add_option("--out", a->out, "trace file (HDF5)")->required();
   dose->add_option("--set", a->sets, "override a key (repeatable)");
-  dose->add_option("--threads", a->threads, "OpenMP threads (results do not depend on it)");
+  dose->add_option("--threads", a->threads, "OpenMP threads (results do not depend on it)")
+      ->check(CLI::Validator(check_threads, "INT>=0"));
   dose->add_flag("--resume", a->resume,
                  "continue from <out>.checkpoint.h5 (bitwise identical to an uninterrupted run)");
   dose->add_flag("--force-dt", a->force_dt, "run even if dt is unsafe");

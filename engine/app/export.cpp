@@ -1,6 +1,8 @@
 // dosator export: a trace as CSV.
 #include "subcommand.hpp"
 
+#include "console.hpp"
+#include "dosator/io/paths.hpp"
 #include "dosator/io/trace_file.hpp"
 
 #include <CLI/CLI.hpp>
@@ -20,9 +22,11 @@ struct ExportArguments {
 };
 
 int run_export(const ExportArguments& a) {
-  const Trace t = read_trace(a.trace);
   const std::string path =
       a.out.empty() ? std::filesystem::path(a.trace).replace_extension(".csv").string() : a.out;
+  check_files({{"TRACE", a.trace}}, {{a.out.empty() ? "the CSV (TRACE with .csv)" : "--out", path}});
+  const Trace t = read_trace(a.trace);
+  warn_if_partial(t, a.trace, "export");
   write_trace_csv(path, t);
   std::cout << "csv: " << path << "\n";
   return 0;

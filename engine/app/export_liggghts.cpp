@@ -2,6 +2,7 @@
 #include "subcommand.hpp"
 
 #include "dosator/io/liggghts_io.hpp"
+#include "dosator/io/paths.hpp"
 #include "dosator/process/bed_file.hpp"
 #include "dosator/process/liggghts_bed.hpp"
 #include "dosator/version.hpp"
@@ -24,6 +25,7 @@ struct ExportLiggghtsArguments {
 
 int run_export_liggghts(const ExportLiggghtsArguments& a) {
   const std::string& bed = a.bed;
+  check_files({{"BED", bed}}, {{"--out", a.out}});
   const BedFile b = read_bed_file(bed);
   const std::string title = "LIGGGHTS data file (atom_style granular, SI) written by dosator " +
                             std::string(version) + " from " + std::filesystem::path(bed).filename().string();

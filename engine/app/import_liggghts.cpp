@@ -2,6 +2,7 @@
 #include "subcommand.hpp"
 
 #include "dosator/io/liggghts_io.hpp"
+#include "dosator/io/paths.hpp"
 #include "dosator/process/bed_file.hpp"
 #include "dosator/process/liggghts_bed.hpp"
 
@@ -24,6 +25,7 @@ struct ImportLiggghtsArguments {
 };
 
 int run_import_liggghts(const ImportLiggghtsArguments& a) {
+  check_files({{"DATA", a.data_file}}, {{"--out", a.out}});
   const LiggghtsData d = read_liggghts_data(a.data_file);
   ImportOptions o;
   o.density = a.density;

@@ -1,6 +1,9 @@
-// dosator step: advance a bed, count contacts and time the stepping (the benchmark of bench/).
+// dosator step: advance a bed, count contacts and time the stepping (the benchmark of bench/). SIGINT /
+// SIGTERM stop it within 100 steps and exit 130 without writing --out.
 #include "subcommand.hpp"
 
+#include "console.hpp"
+#include "dosator/io/paths.hpp"
 #include "dosator/process/step.hpp"
 
 #include <CLI/CLI.hpp>
@@ -25,12 +28,22 @@ struct StepArguments {
 
 int run_step(const StepArguments& a) {
   const std::string& model = a.model;
+  std::vector<NamedPath> outputs;
+  if (!a.out.empty()) outputs.push_back({"--out", a.out});
+  check_files({{"BED", a.bed}}, outputs);
   StepConfig c = load_step_config(parse_contact_model(model, "step --model"), a.sets);
   c.steps = a.steps;
   c.dt = a.dt;
   c.threads = a.threads;
   c.force_dt = a.force_dt;
+  c.stop = &stop_requested();
+  stop_on_signals();
   const StepResult r = step_bed(c, a.bed, a.out);
+  if (r.interrupted) {
+    std::fprintf(stderr, "dosator step: interrupted after %ld of %ld steps%s%s%s\n", r.steps, a.steps,
+                 a.out.empty() ? "" : "; ", a.out.c_str(), a.out.empty() ? "" : " not written");
+    return 130;
+  }
   if (!r.bed_model.empty() && r.bed_model != model)
     std::fprintf(stderr, "dosator step: warning: the bed was settled with the %s model, this run uses %s\n",
                  r.bed_model.c_str(), model.c_str());
@@ -58,7 +71,8 @@ Subcommand add_step(CLI::App& app) {
       ->check(CLI::IsMember(contact_model_names()));
   step->add_option("--steps", a->steps, "steps to run")->required()->check(CLI::NonNegativeNumber);
   step->add_option("--dt", a->dt, "time step [s] (default 1e-7)");
-  step->add_option("--threads", a->threads, "OpenMP threads (results do not depend on it)");
+  step->add_option("--threads", a->threads, "OpenMP threads (results do not depend on it; 0: default)")
+      ->check(CLI::Validator(check_threads, "INT>=0"));
   step->add_option("--set", a->sets, "override a parameter, e.g. --set luding.mu_d=0.24 (repeatable)");
   step->add_option("--out", a->out, "write the advanced bed here (HDF5)");
   step->add_flag("--force-dt", a->force_dt, "run even if dt is unsafe");

@@ -1,7 +1,9 @@
 // dosator validate: a validation suite of Table 4 (validation/README.md), run by dosator_validation.
 #include "subcommand.hpp"
 
+#include "console.hpp"
 #include "dosator/error.hpp"
+#include "dosator/io/paths.hpp"
 #include "dosator/validation/validation.hpp"
 
 #include <CLI/CLI.hpp>
@@ -29,7 +31,10 @@ int run_validate(ValidateArguments a) {
   if (vo.suite.empty() && a.manifest.empty())
     throw InputError("validate: give --suite NAME or --manifest FILE");
   if (!a.runs.empty()) vo.runs = validation::parse_run_list(a.runs);
-  if (!a.manifest.empty()) vo.manifest = a.manifest;
+  if (!a.manifest.empty()) {
+    check_files({{"--manifest", a.manifest}}, {});
+    vo.manifest = a.manifest;
+  }
   if (!a.validation_dir.empty()) vo.validation_dir = a.validation_dir;
   if (!a.work.empty()) vo.work = a.work;
   if (!a.report.empty()) vo.report = a.report;
@@ -52,8 +57,10 @@ Subcommand add_validate(CLI::App& app) {
   validate->add_option("--manifest", a->manifest, "a suite manifest file instead of --suite");
   validate->add_option("--runs", a->runs, "Table 4 runs, e.g. 1,8 or 1-4 (default: all)");
   validate->add_option("--model", vo.model, "luding, hertz or all (default all)");
-  validate->add_option("--jobs", vo.jobs, "runs at once, each a separate dosator process (default 1)");
-  validate->add_option("--threads", vo.threads, "OpenMP threads per job (default: cores / jobs)");
+  validate->add_option("--jobs", vo.jobs, "runs at once, each a separate dosator process (default 1)")
+      ->check(CLI::Range(1, 4096));
+  validate->add_option("--threads", vo.threads, "OpenMP threads per job (default or 0: cores / jobs)")
+      ->check(CLI::Validator(check_threads, "INT>=0"));
   validate->add_option("--work", a->work,
                        "folder for beds, traces and logs (default out/validation/<suite>)");
   validate->add_option("--report", a->report, "report folder (default validation/report)");

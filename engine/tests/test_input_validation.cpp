@@ -1,14 +1,15 @@
 // Invalid input is rejected with dosator::InputError naming the parameter, its value and the allowed
 // range: every check of parameters.cpp validate(), of ContactCase validation, of load_contact_case (unknown
 // keys, wrong types, bad choices, malformed --set) and the engine's own construction checks.
-#include "dosator/io/config.hpp"
-#include "dosator/process/contact_case.hpp"
-#include "dosator/process/contact_runner.hpp"
-#include "dosator/error.hpp"
-#include "dosator/core/neighbour_list.hpp"
 #include "dosator/contact/laws.hpp"
+#include "dosator/core/neighbour_list.hpp"
 #include "dosator/core/simulation.hpp"
 #include "dosator/core/timestep.hpp"
+#include "dosator/error.hpp"
+#include "dosator/io/config.hpp"
+#include "dosator/io/paths.hpp"
+#include "dosator/process/contact_case.hpp"
+#include "dosator/process/contact_runner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,6 +19,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <vector>
 
@@ -45,6 +47,16 @@ void expect_input_error(const std::function<void()>& f, const std::vector<std::s
     return;
   }
   ADD_FAILURE() << label << ": no InputError thrown";
+}
+
+// The message of the InputError `f` throws, or "(no InputError)".
+std::string input_error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
 }
 
 // Per-test temporary folder, removed at the end.
@@ -451,4 +463,71 @@ TEST(SameConfiguration, IgnoresCommentsAndNumberLayoutButNotValuesOrOverrides) {
   EXPECT_FALSE(dosator::same_configuration("model = \"luding\"\n", "model = 1\n")); // type differs
   EXPECT_FALSE(dosator::same_configuration("x = [", "x = [ "));                     // not TOML: verbatim only
   EXPECT_TRUE(dosator::same_configuration("x = [", "x = ["));
+}
+
+// Issue 14: a configuration that is not a regular file is refused by name: a directory (read as an empty
+// table, all defaults, before), a FIFO (would block in open(2): refused from stat(2), so this test would
+// hang rather than fail if it were opened) and a character device (/dev/null: an empty configuration is
+// never meant, so it is refused like the others).
+TEST(Validation, ConfigurationThatIsNotARegularFileRejected) {
+  const fs::path dir = fs::temp_directory_path() / ("dosator_config_kinds_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path fifo = dir / "case.toml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::vector<std::pair<fs::path, std::string>> cases = {
+      {dir, "is a directory"}, {fifo, "is a FIFO"}, {"/dev/null", "is a character device"}};
+  for (const auto& [path, kind] : cases) {
+    for (const std::function<void()>& read : std::vector<std::function<void()>>{
+             [&] { ConfigReader r(path, {}); }, [&] { (void)load_contact_case(path, {}); },
+             [&] { (void)configuration_text(path, {}); }}) {
+      const std::string msg = input_error_of(read);
+      EXPECT_NE(msg.find(path.string()), std::string::npos) << msg;
+      EXPECT_NE(msg.find(kind), std::string::npos) << msg;
+    }
+  }
+  fs::remove_all(dir);
+}
+
+// Issue 14: an output that is one of the inputs (the same path, another spelling of it, a hard link, a
+// symlink) is refused naming both options and the file; so are two outputs that are one file, an existing
+// output that is not a regular file, and an output whose folder does not exist. Different files pass.
+TEST(Validation, OutputThatIsAnInputRejected) {
+  const fs::path dir = fs::temp_directory_path() / ("dosator_same_file_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "sub");
+  const fs::path in = dir / "bed.h5";
+  std::ofstream(in) << "bed";
+  fs::create_hard_link(in, dir / "hard.h5");
+  fs::create_symlink(in, dir / "soft.h5");
+  const std::vector<fs::path> same = {in, dir / "sub" / ".." / "bed.h5", dir / "hard.h5", dir / "soft.h5"};
+  for (const fs::path& out : same) {
+    const std::string msg = input_error_of([&] { check_files({{"--bed", in}}, {{"--out", out}}); });
+    EXPECT_NE(msg.find("--out '" + out.string() + "' is the same file as the input --bed '" + in.string()),
+              std::string::npos)
+        << msg;
+  }
+  EXPECT_NE(input_error_of([&] {
+              check_files({}, {{"--out", dir / "t.h5"}, {"the checkpoint", dir / "t.h5"}});
+            }).find("is the same file as the output --out"),
+            std::string::npos);
+  EXPECT_NE(input_error_of([&] {
+              check_files({}, {{"--out", dir / "sub"}});
+            }).find("is a directory"),
+            std::string::npos);
+  EXPECT_NE(input_error_of([&] {
+              check_files({}, {{"--out", dir / "missing" / "t.h5"}});
+            }).find("folder"),
+            std::string::npos);
+  EXPECT_NE(input_error_of([&] {
+              check_files({{"BED", dir / "sub"}}, {});
+            }).find("the input BED is a directory"),
+            std::string::npos);
+  EXPECT_EQ(input_error_of([&] {
+              check_files({{"--bed", in}}, {{"--out", dir / "out.h5"}, {"--csv", "rel.csv"}});
+            }),
+            "(no InputError)");
+  EXPECT_TRUE(same_file(in, dir / "hard.h5"));
+  EXPECT_FALSE(same_file(in, dir / "out.h5"));
+  fs::remove_all(dir);
 }

@@ -1,6 +1,7 @@
 #include "dosator/io/config.hpp"
 
 #include "dosator/error.hpp"
+#include "dosator/io/paths.hpp"
 
 #include <algorithm>
 #include <fstream>
@@ -60,6 +61,8 @@ std::string show(const toml::node& n) {
 
 ConfigReader::ConfigReader(const std::filesystem::path& file, const std::vector<std::string>& overrides)
     : source_(file.string()) {
+  // A directory would read as an empty table (all defaults) and a FIFO would block: refused before opening.
+  require_regular_if_exists(file, "the configuration");
   std::ifstream in(file);
   if (!in) throw InputError(source_ + ": cannot open the file");
   std::stringstream buffer;
@@ -186,6 +189,7 @@ void ConfigReader::finish() const {
 }
 
 std::string configuration_text(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  require_regular_if_exists(file, "the configuration");
   std::ifstream in(file);
   std::stringstream s;
   s << in.rdbuf();
