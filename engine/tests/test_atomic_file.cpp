@@ -11,6 +11,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 namespace fs = std::filesystem;
 using namespace dosator;
 
@@ -119,4 +123,75 @@ TEST_F(AtomicFile, ReplaceHandsTheWriterATemporaryPathInTheSameFolder) {
   EXPECT_THROW(replace_file_atomically(path, [](const fs::path&) {}), std::runtime_error);
   EXPECT_EQ(slurp(path), "written by its own writer");
   EXPECT_TRUE(test::no_temp_files(dir));
+}
+
+// Issue 14: an output that exists and is not a regular file is refused by name, and is left as it was.
+TEST_F(AtomicFile, NonRegularOutputsAreRefused) {
+  const fs::path fifo = dir / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const fs::path folder = dir / "folder";
+  fs::create_directory(folder);
+  for (const fs::path& p : {fifo, folder, fs::path("/dev/null")}) {
+    const std::string msg =
+        test::thrown([&] { write_file_atomically(p, [](std::ostream& o) { o << "x"; }); });
+    EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
+    EXPECT_NE(msg.find("not a regular file"), std::string::npos) << msg;
+  }
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_TRUE(fs::is_directory(folder));
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  EXPECT_TRUE(test::no_temp_files(dir));
+}
+
+// Issue 14: a symlink is written through: the link stays, its final target (through a chain of relative
+// and absolute links, in another folder) gets the new content, and the temporary lives beside the target.
+TEST_F(AtomicFile, SymlinksAreWrittenThrough) {
+  fs::create_directory(dir / "real");
+  const fs::path target = dir / "real" / "data.csv";
+  test::spit(target, "old");
+  fs::create_symlink("real/data.csv", dir / "hop"); // relative
+  fs::create_symlink(dir / "hop", dir / "out.csv"); // absolute, to a link
+  fs::path temporary;
+  replace_file_atomically(dir / "out.csv", [&](const fs::path& tmp) {
+    temporary = tmp;
+    test::spit(tmp, "new");
+  });
+  EXPECT_TRUE(fs::is_symlink(dir / "out.csv"));
+  EXPECT_TRUE(fs::is_symlink(dir / "hop"));
+  EXPECT_EQ(slurp(target), "new");
+  EXPECT_EQ(temporary.parent_path(), dir / "real");
+  // A dangling link: its target is created, the link stays.
+  fs::create_symlink("real/created.csv", dir / "dangling.csv");
+  write_file_atomically(dir / "dangling.csv", [](std::ostream& o) { o << "made"; });
+  EXPECT_TRUE(fs::is_symlink(dir / "dangling.csv"));
+  EXPECT_EQ(slurp(dir / "real" / "created.csv"), "made");
+  EXPECT_TRUE(test::no_temp_files(dir));
+  EXPECT_TRUE(test::no_temp_files(dir / "real"));
+}
+
+// Issue 14: temporaries of dead processes (a killed run's PATH.tmp.<pid>) are removed by the next write of
+// PATH; a live process's (pid 1, init, and our own parent) and other files' are not.
+TEST_F(AtomicFile, StaleTemporariesOfDeadProcessesAreRemoved) {
+  const fs::path out = dir / "trace.h5";
+  // A pid that no process has: fork a child, let it exit and reap it.
+  const pid_t dead = ::fork();
+  ASSERT_GE(dead, 0);
+  if (dead == 0) ::_exit(0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(dead, &status, 0), dead);
+  const fs::path stale = out.string() + ".tmp." + std::to_string(dead);
+  const fs::path live = out.string() + ".tmp." + std::to_string(::getppid());
+  const fs::path init = out.string() + ".tmp.1";
+  const fs::path other = dir / ("other.h5.tmp." + std::to_string(dead));
+  const fs::path not_a_pid = out.string() + ".tmp.12x";
+  for (const fs::path& p : {stale, live, init, other, not_a_pid})
+    test::spit(p, "left behind");
+  write_file_atomically(out, [](std::ostream& o) { o << "x"; });
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(init));
+  EXPECT_TRUE(fs::exists(other)); // a sibling of another target: that target's next write removes it
+  EXPECT_TRUE(fs::exists(not_a_pid));
+  write_file_atomically(dir / "other.h5", [](std::ostream& o) { o << "y"; });
+  EXPECT_FALSE(fs::exists(other));
 }

@@ -5,6 +5,11 @@
 // The content is written to `path.tmp.<pid>` in the same folder, flushed to disk (fsync), renamed over
 // `path` (atomic within one file system, POSIX rename(2)), and the folder is flushed so that the rename
 // itself survives a power loss. On any failure the temporary file is removed and `path` is left untouched.
+//
+// An existing `path` that is not a regular file (a directory, FIFO, device, socket) is refused (InputError)
+// instead of replaced. A symlink is written through: the temporary file is made next to the link's final
+// target and renamed onto it, so the link stays and points to the new content. Before writing, temporaries
+// `TARGET.tmp.<pid>` of processes that no longer exist (a killed run) are removed; a live process's never.
 #pragma once
 #include <filesystem>
 #include <functional>
