@@ -2,6 +2,7 @@
 #include "dosator/verification/verification.hpp"
 
 #include "dosator/io/atomic_file.hpp"
+#include "dosator/io/child_process.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -106,8 +107,10 @@ int write_verification_report(const std::filesystem::path& dir) {
   std::string script = DOSATOR_VERIFICATION_SCRIPT;
   if (const char* s = std::getenv("DOSATOR_VERIFICATION_SCRIPT")) script = s;
   if (!script.empty() && std::filesystem::exists(script)) {
-    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + dir.string() + "'";
-    if (std::system(cmd.c_str()) != 0) std::cerr << "verify: plotting failed (" << cmd << ")\n";
+    // An argv list, no shell: a report folder with quotes or ';' in its name runs nothing.
+    const int status = run_child({"/usr/bin/python3", script, dir.string()});
+    if (status != 0)
+      std::cerr << "verify: plotting failed (" << script << " exited with status " << status << ")\n";
   } else {
     std::cerr << "verify: plot script not found, no PNGs\n";
   }
