@@ -1,8 +1,8 @@
 #include "dosator/error.hpp"
+#include "dosator/io/state_file.hpp"
 #include "dosator/process/bed.hpp"
 #include "dosator/process/bed_file.hpp"
 #include "dosator/process/step.hpp"
-#include "dosator/io/state_file.hpp"
 
 #include "test_support.hpp"
 
@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -93,4 +94,56 @@ TEST_F(BedStep, StepCountsContactsLikeABruteForceSearch) {
   write_state(dir / "nobed.h5", sim.state());
   EXPECT_NE(thrown([&] { (void)step_bed(c, dir / "nobed.h5", {}); }).find("not a dosator bed"),
             std::string::npos);
+}
+
+// Issue 14: a raised stop flag (SIGINT / SIGTERM in the program) ends the stepping within stop_poll_steps
+// steps and writes no --out; a flag that stays down changes nothing (the same steps, the same bed bits as
+// one sim.run of all steps, since chunked runs are the same step() calls).
+TEST_F(BedStep, StopFlagEndsSteppingAndWritesNothing) {
+  const Simulation sim = small_bed();
+  const fs::path bed = dir / "bed.h5", out = dir / "stepped.h5";
+  write_state(bed, sim.state(), {{"kind", "bed"}, {"model", "luding"}},
+              {{"box_x", 1.5e-3}, {"box_y", 1.5e-3}, {"density", 1539.0}, {"bed_height", 1e-3}});
+  StepConfig c = load_step_config(ContactModelKind::luding, {});
+  c.steps = 1000000;
+  c.threads = 1;
+  std::atomic<bool> stop{true};
+  c.stop = &stop;
+  const StepResult r = step_bed(c, bed, out);
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_EQ(r.steps, stop_poll_steps);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(test::no_temp_files(dir));
+
+  stop = false;
+  c.steps = 2 * stop_poll_steps + 7; // not a multiple of the poll interval
+  const StepResult full = step_bed(c, bed, out);
+  EXPECT_FALSE(full.interrupted);
+  EXPECT_EQ(full.steps, c.steps);
+  StepConfig plain = c;
+  plain.stop = nullptr;
+  const fs::path out2 = dir / "plain.h5";
+  (void)step_bed(plain, bed, out2);
+  const Simulation::State a = read_bed_file(out).state, b = read_bed_file(out2).state;
+  ASSERT_EQ(a.particles.size(), b.particles.size());
+  for (std::size_t i = 0; i < a.particles.size(); ++i) {
+    EXPECT_EQ(a.particles.position[i].z, b.particles.position[i].z);
+    EXPECT_EQ(a.particles.velocity[i].x, b.particles.velocity[i].x);
+  }
+}
+
+// Issue 14: a raised stop flag ends bed creation at the next settling check, unsettled and untrimmed, and
+// says so (the program then writes no bed and exits 130).
+TEST_F(BedStep, StopFlagEndsBedCreation) {
+  const fs::path toml = dir / "bed.toml";
+  test::spit(toml, "model = \"luding\"\nseed = 3\ndt = 1e-6\n[box]\nsize_x = 2.5e-3\nsize_y = 2.5e-3\n"
+                   "[particles]\ndiameters = [300e-6, 400e-6]\nnumber_fractions = [0.5, 0.5]\n"
+                   "[bed]\nheight = 1.0e-3\n");
+  const BedConfig c = load_bed_config(toml, {});
+  std::atomic<bool> stop{true};
+  BedReport report;
+  const Simulation sim = create_bed(c, report, {}, &stop);
+  EXPECT_TRUE(report.interrupted);
+  EXPECT_EQ(sim.step_count(), c.check_every); // one settling check
+  EXPECT_EQ(report.kept, 0U);                 // never trimmed or measured
 }

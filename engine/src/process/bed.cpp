@@ -3,10 +3,10 @@
 #include "dosator/process/dose.hpp"
 
 #include "dosator/core/cell_grid.hpp"
+#include "dosator/core/timestep.hpp"
+#include "dosator/error.hpp"
 #include "dosator/io/config.hpp"
 #include "dosator/io/law_config.hpp"
-#include "dosator/error.hpp"
-#include "dosator/core/timestep.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -27,8 +27,7 @@ BedConfig load_bed_config(const std::filesystem::path& file, const std::vector<s
   c.box_y = r.number("box.size_y", c.box_y);
   require_positive(c.box_x, r.context("box"), "size_x");
   require_positive(c.box_y, r.context("box"), "size_y");
-  c.size_distribution.diameters =
-      r.number_array("particles.diameters", c.size_distribution.diameters);
+  c.size_distribution.diameters = r.number_array("particles.diameters", c.size_distribution.diameters);
   c.size_distribution.number_fractions =
       r.number_array("particles.number_fractions", c.size_distribution.number_fractions);
   {
@@ -51,7 +50,8 @@ BedConfig load_bed_config(const std::filesystem::path& file, const std::vector<s
   c.fill_factor = r.number("bed.fill_factor", c.fill_factor);
   require_range(c.fill_factor, 1.0, true, 10.0, true, r.context("bed"), "fill_factor");
   c.insertion_solid_fraction = r.number("bed.insertion_solid_fraction", c.insertion_solid_fraction);
-  require_range(c.insertion_solid_fraction, 0.0, false, 0.36, true, r.context("bed"), "insertion_solid_fraction");
+  require_range(c.insertion_solid_fraction, 0.0, false, 0.36, true, r.context("bed"),
+                "insertion_solid_fraction");
   c.settling_velocity = r.number("bed.settling_velocity", c.settling_velocity);
   require_positive(c.settling_velocity, r.context("bed"), "settling_velocity");
   c.settle_rms_speed = r.number("bed.settle_rms_speed", c.settle_rms_speed);
@@ -85,7 +85,8 @@ std::vector<SlabDensity> solid_fraction_profile(const Particles& p, double area,
     const double lo = k * slab, hi = std::min(height, (k + 1) * slab);
     double v = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
-      v += sphere_volume_below(p.position[i].z, p.radius[i], hi) - sphere_volume_below(p.position[i].z, p.radius[i], lo);
+      v += sphere_volume_below(p.position[i].z, p.radius[i], hi) -
+           sphere_volume_below(p.position[i].z, p.radius[i], lo);
     out.push_back({lo, hi, v / (area * (hi - lo))});
   }
   return out;
@@ -94,11 +95,12 @@ std::vector<SlabDensity> solid_fraction_profile(const Particles& p, double area,
 std::string BedReport::describe() const {
   std::ostringstream s;
   s.precision(5);
-  s << "bed: " << kept << " particles kept of " << inserted << " inserted; settled after " << settle_time * 1e3
-    << " ms (" << steps << " steps, " << wall_seconds << " s wall)\n";
+  s << "bed: " << kept << " particles kept of " << inserted << " inserted; settled after "
+    << settle_time * 1e3 << " ms (" << steps << " steps, " << wall_seconds << " s wall)\n";
   s << "bed: bulk density " << bulk_density << " kg/m^3, solid fraction " << solid_fraction << "\n";
   s << "bed: solid fraction by height slab:";
-  for (const SlabDensity& d : slabs) s << "\n  z = " << d.z_lo * 1e3 << " .. " << d.z_hi * 1e3 << " mm: " << d.solid_fraction;
+  for (const SlabDensity& d : slabs)
+    s << "\n  z = " << d.z_lo * 1e3 << " .. " << d.z_hi * 1e3 << " mm: " << d.solid_fraction;
   return s.str();
 }
 
@@ -221,8 +223,9 @@ PlacedParticles insert_particles(const BedConfig& c, long count, const SizeSumma
 }
 
 // Runs until the rms speed sqrt(sum m v^2 / sum m) falls below bed.settle_rms_speed, checked (and
-// reported to `progress`) every bed.check_every steps; InputError past bed.max_settle_time.
-void settle(Simulation& sim, const BedConfig& c, const BedProgress& progress) {
+// reported to `progress`) every bed.check_every steps; InputError past bed.max_settle_time. Returns false if
+// `stop` was raised before the bed settled.
+bool settle(Simulation& sim, const BedConfig& c, const BedProgress& progress, const std::atomic<bool>* stop) {
   const Particles& p = sim.particles();
   double total_mass = 0;
   for (double m : p.mass)
@@ -231,6 +234,7 @@ void settle(Simulation& sim, const BedConfig& c, const BedProgress& progress) {
   long last_steps = 0;
   while (true) {
     sim.run(c.check_every);
+    if (stop != nullptr && stop->load()) return false;
     double ke = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
       ke += p.mass[i] * dot(p.velocity[i], p.velocity[i]);
@@ -243,7 +247,7 @@ void settle(Simulation& sim, const BedConfig& c, const BedProgress& progress) {
     last = now;
     last_steps = sim.step_count();
     if (progress) progress(sim.time(), rms, rate);
-    if (rms < c.settle_rms_speed) return;
+    if (rms < c.settle_rms_speed) return true;
     if (sim.time() > c.max_settle_time) {
       std::ostringstream msg;
       msg << c.source << ": bed.max_settle_time = " << c.max_settle_time << " s reached with rms speed "
@@ -274,7 +278,8 @@ void trim_and_measure(Simulation& sim, const BedConfig& c, BedReport& report) {
 
 } // namespace
 
-Simulation create_bed(const BedConfig& c, BedReport& report, const BedProgress& progress) {
+Simulation create_bed(const BedConfig& c, BedReport& report, const BedProgress& progress,
+                      const std::atomic<bool>* stop) {
   const auto start = std::chrono::steady_clock::now();
   const SizeSummary sizes = summarise(c.size_distribution);
   Simulation sim = settling_simulation(c, sizes);
@@ -284,7 +289,8 @@ Simulation create_bed(const BedConfig& c, BedReport& report, const BedProgress& 
                         {0, 0, -c.settling_velocity});
   report.inserted = placed.centres.size();
   sim.prepare();
-  settle(sim, c, progress);
+  report.interrupted = !settle(sim, c, progress, stop);
+  if (report.interrupted) return sim;
   trim_and_measure(sim, c, report);
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return sim;

@@ -79,9 +79,13 @@ double import_density(const LiggghtsData& d, const ImportOptions& o) {
       throw InputError(src + ": --density " + std::to_string(density) + " must be positive");
     return density;
   }
+  // LIGGGHTS writes densities it computed from mass and volume, so one material's density can differ in
+  // the last bits from atom to atom (1539 and 1539.0000000000002, 1 ulp apart): densities within 1e-12
+  // relative of the first atom's are that density, and the bed gets the first atom's value.
+  constexpr double same_density = 1e-12;
   const LiggghtsAtom& first = d.atoms.front();
   for (const LiggghtsAtom& a : d.atoms)
-    if (a.density != first.density) {
+    if (std::abs(a.density - first.density) > same_density * std::max(a.density, first.density)) {
       char b[512];
       std::snprintf(
           b, sizeof b,

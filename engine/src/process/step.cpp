@@ -85,13 +85,18 @@ StepResult step_bed(const StepConfig& c, const std::filesystem::path& bed_path,
   r.before = counts(sim);
 
   const auto start = std::chrono::steady_clock::now();
-  sim.run(c.steps);
+  while (r.steps < c.steps && !r.interrupted) {
+    const long n = std::min(stop_poll_steps, c.steps - r.steps);
+    sim.run(n);
+    r.steps += n;
+    r.interrupted = c.stop != nullptr && c.stop->load();
+  }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.after = counts(sim);
   r.particle_steps_per_second =
-      r.seconds > 0 ? static_cast<double>(r.particles) * static_cast<double>(c.steps) / r.seconds : 0.0;
+      r.seconds > 0 ? static_cast<double>(r.particles) * static_cast<double>(r.steps) / r.seconds : 0.0;
 
-  if (!out.empty()) {
+  if (!out.empty() && !r.interrupted) {
     bed.state = sim.state();
     bed.model = std::string(to_string(c.model));
     bed.stepped_from = std::filesystem::absolute(bed_path).string();

@@ -3,10 +3,11 @@
 // v_set, settled onto the floor until the kinetic energy falls below a threshold, then trimmed to the
 // bed height h by deleting the particles whose centre lies above it.
 #pragma once
+#include "dosator/core/simulation.hpp"
 #include "dosator/process/bed_simulation.hpp"
 #include "dosator/process/packing.hpp"
-#include "dosator/core/simulation.hpp"
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -17,13 +18,13 @@ namespace dosator {
 
 struct BedConfig {
   ContactModelKind model = ContactModelKind::luding;
-  Material material;              // particles and floor (the floor may get its own table: floor_material)
+  Material material; // particles and floor (the floor may get its own table: floor_material)
   Material floor_material;
   double box_x = 6e-3, box_y = 6e-3; // periodic box sides [m]
   SizeDistribution size_distribution = thesis_size_distribution();
-  double height = 5e-3;           // bed height h after trimming [m]
-  long count = 0;                 // particles to insert; 0 = estimate from height and fill_factor
-  double fill_factor = 1.2;       // inserted volume over the trimmed bed's (at solid fraction 0.55)
+  double height = 5e-3;                   // bed height h after trimming [m]
+  long count = 0;                         // particles to insert; 0 = estimate from height and fill_factor
+  double fill_factor = 1.2;               // inserted volume over the trimmed bed's (at solid fraction 0.55)
   double insertion_solid_fraction = 0.30; // random sequential insertion packs up to ~0.38
   double settling_velocity = 0.8; // v_set [m/s]: initial -z velocity and terminal velocity of the drag
   double dt = 1e-7;               // [s]
@@ -33,8 +34,8 @@ struct BedConfig {
   std::uint64_t seed = 1;
   int threads = 0;
   bool force_dt = false;
-  std::string source = "bed";     // file name for messages
-  std::string toml_text;          // the complete configuration, stored with the bed
+  std::string source = "bed"; // file name for messages
+  std::string toml_text;      // the complete configuration, stored with the bed
 };
 
 // Reads BED.toml (see docs/bed-and-dose.md); unknown keys and bad values throw InputError.
@@ -47,12 +48,13 @@ struct SlabDensity {
 
 struct BedReport {
   std::size_t inserted = 0, kept = 0;
-  double settle_time = 0;   // simulated [s]
+  double settle_time = 0; // simulated [s]
   long steps = 0;
-  double bulk_density = 0;  // mass of the kept particles / (box area x h) [kg/m^3]
+  double bulk_density = 0;   // mass of the kept particles / (box area x h) [kg/m^3]
   double solid_fraction = 0; // particle volume below h / (box area x h)
   std::vector<SlabDensity> slabs;
   double wall_seconds = 0;
+  bool interrupted = false; // `stop` was raised: the bed is not settled, not trimmed and must not be written
   std::string describe() const;
 };
 
@@ -60,7 +62,10 @@ struct BedReport {
 using BedProgress = std::function<void(double, double, double)>;
 
 // Creates the bed; returns the simulation (box, floor wall, settled and trimmed particles with history).
-Simulation create_bed(const BedConfig& c, BedReport& report, const BedProgress& progress = {});
+// `stop` (a signal handler's flag) is polled between the settling checks (bed.check_every steps): when it is
+// raised, create_bed returns at once with report.interrupted set and the bed unfinished.
+Simulation create_bed(const BedConfig& c, BedReport& report, const BedProgress& progress = {},
+                      const std::atomic<bool>* stop = nullptr);
 
 // Solid fraction profile of the particles between z = 0 and `height` in slabs of `slab` thickness.
 std::vector<SlabDensity> solid_fraction_profile(const Particles& p, double area, double height, double slab);

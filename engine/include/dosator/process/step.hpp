@@ -4,6 +4,7 @@
 #pragma once
 #include "dosator/core/simulation.hpp"
 
+#include <atomic>
 #include <cstddef>
 #include <filesystem>
 #include <string>
@@ -19,8 +20,9 @@ struct StepConfig {
   long steps = 0;
   int threads = 0; // 0 = OpenMP default
   bool force_dt = false;
-  std::string source = "step --set"; // name for messages
-  std::string toml_text;             // the --set lines, stored with the output bed
+  const std::atomic<bool>* stop = nullptr; // a signal handler's flag, polled every `stop_poll_steps` steps
+  std::string source = "step --set";       // name for messages
+  std::string toml_text;                   // the --set lines, stored with the output bed
 };
 
 // The thesis tables (Table 2 Hertz, Table 3 Luding: the defaults of HertzParameters / LudingParameters)
@@ -40,11 +42,18 @@ struct StepResult {
   ContactCounts before, after;
   double seconds = 0; // stepping only (no reading, preparing or writing)
   double particle_steps_per_second = 0;
-  std::string bed_model; // the model the bed file names ("" when it names none)
+  std::string bed_model;    // the model the bed file names ("" when it names none)
+  long steps = 0;           // steps run: c.steps, or fewer when interrupted
+  bool interrupted = false; // c.stop was raised: nothing was written
 };
 
+// How often step_bed looks at StepConfig::stop (an atomic load per this many steps: free next to a step).
+inline constexpr long stop_poll_steps = 100;
+
 // Reads the bed, steps it c.steps times and, when `out` is not empty, writes the advanced bed there (the same
-// layout; atomic). InputError for a file that is not a bed or an unsafe dt (unless c.force_dt).
+// layout; atomic). InputError for a file that is not a bed or an unsafe dt (unless c.force_dt). When c.stop
+// is raised it returns early with `interrupted` set and writes nothing (a bed advanced by an arbitrary number
+// of steps is not the one asked for).
 StepResult step_bed(const StepConfig& c, const std::filesystem::path& bed, const std::filesystem::path& out);
 
 } // namespace dosator
