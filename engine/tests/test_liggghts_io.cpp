@@ -1,6 +1,6 @@
 #include "dosator/error.hpp"
-#include "dosator/io/state_file.hpp"
 #include "dosator/io/liggghts_io.hpp"
+#include "dosator/io/state_file.hpp"
 #include "dosator/process/bed.hpp"
 #include "dosator/process/bed_file.hpp"
 #include "dosator/process/liggghts_bed.hpp"
@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -261,4 +262,48 @@ TEST_F(LiggghtsIo, ExportWrapsPositionsIntoTheBox) {
     EXPECT_GT(d.hi.z, a.position.z + 0.5 * a.diameter);
   }
   EXPECT_EQ(d.lo.z, 0.0);
+}
+
+// Issue 14: an atom count the file cannot hold is refused with the file and the count before memory for it
+// is reserved (std::bad_alloc without a file name before).
+TEST_F(LiggghtsIo, AtomCountBeyondTheFileSizeIsRefused) {
+  const fs::path p = dir / "huge.data";
+  spit(p, "title\n\n4000000000 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms\n\n"
+          "1 1 2e-4 1539 1e-4 1e-4 1e-4\n");
+  const std::string msg = thrown([&] { (void)read_liggghts_data(p); });
+  EXPECT_NE(msg.find(p.string() + ":3:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("4000000000 atoms"), std::string::npos) << msg;
+  // The bound is the file's size: 2 atoms in a file of that size are still read.
+  spit(p, std::string(good_header) + "Atoms\n\n1 1 2e-4 1539 1e-4 1e-4 1e-4\n2 1 2e-4 1539 5e-4 5e-4 1e-4\n");
+  EXPECT_EQ(read_liggghts_data(p).atoms.size(), 2U);
+}
+
+// Issue 14: a directory or a FIFO given as the data file is refused by name, without blocking on the FIFO.
+TEST_F(LiggghtsIo, ADataFileThatIsNotARegularFileIsRefused) {
+  EXPECT_NE(thrown([&] { (void)read_liggghts_data(dir); }).find("is a directory"), std::string::npos);
+  const fs::path fifo = dir / "pipe.data";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string msg = thrown([&] { (void)read_liggghts_data(fifo); });
+  EXPECT_NE(msg.find(fifo.string()), std::string::npos) << msg;
+  EXPECT_NE(msg.find("FIFO"), std::string::npos) << msg;
+}
+
+// Issue 14: LIGGGHTS writes densities computed from mass and volume, 1539 and 1539.0000000000002 for one
+// material (1 ulp apart). Within 1e-12 relative they are one density, the first atom's; a real difference
+// (1539 vs 1539.001, 6.5e-7 relative) is still refused.
+TEST_F(LiggghtsIo, DensitiesEqualWithin1e12RelativeAreOneDensity) {
+  const fs::path p = dir / "ulp.data";
+  ImportOptions o;
+  o.source = p.string();
+  spit(p, std::string(good_header) +
+              "Atoms\n\n1 1 2e-4 1539 1e-4 1e-4 1e-4\n2 1 2e-4 1539.0000000000002 5e-4 5e-4 1e-4\n");
+  const LiggghtsData d = read_liggghts_data(p);
+  ASSERT_NE(d.atoms[0].density, d.atoms[1].density); // the file's two values are different doubles
+  const ImportedBed b = liggghts_to_bed(d, o);
+  EXPECT_EQ(b.bed.density, 1539.0);
+  spit(p, std::string(good_header) +
+              "Atoms\n\n1 1 2e-4 1539 1e-4 1e-4 1e-4\n2 1 2e-4 1539.001 5e-4 5e-4 1e-4\n");
+  EXPECT_NE(
+      thrown([&] { (void)liggghts_to_bed(read_liggghts_data(p), o); }).find("atom 2 has density 1539.001"),
+      std::string::npos);
 }

@@ -1,7 +1,8 @@
 #include "dosator/io/liggghts_io.hpp"
 
-#include "dosator/io/atomic_file.hpp"
 #include "dosator/error.hpp"
+#include "dosator/io/atomic_file.hpp"
+#include "dosator/io/paths.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -66,6 +67,7 @@ public:
     bool have_atoms_count = false, have_types = false, have_atoms = false;
     bool have_bounds[3] = {false, false, false};
     std::int64_t atom_count = 0;
+    const Line* count_line = nullptr;
     // Header: until the first section keyword.
     for (; k < lines_.size(); ++k) {
       const Line& l = lines_[k];
@@ -75,6 +77,7 @@ public:
       if (t.size() == 2 && t[1] == "atoms") {
         atom_count = integer(l, t[0], "the atom count");
         if (atom_count < 1) fail(l, "the atom count must be at least 1");
+        count_line = &l;
         have_atoms_count = true;
       } else if (t.size() == 3 && t[1] == "atom" && t[2] == "types") {
         const std::int64_t n = integer(l, t[0], "the number of atom types");
@@ -118,6 +121,7 @@ public:
         const int missing = !have_bounds[0] ? 0 : !have_bounds[1] ? 1 : !have_bounds[2] ? 2 : -1;
         if (missing >= 0)
           fail(l, std::string("the header has no '") + bounds[missing] + "' line before the Atoms section");
+        check_atom_count(*count_line, atom_count);
         k = read_atoms(k + 1, l, static_cast<std::size_t>(atom_count), have_types ? d.atom_types : 0, d,
                        index);
         have_atoms = true;
@@ -147,6 +151,17 @@ public:
 private:
   [[noreturn]] void fail(const Line& l, const std::string& what) const {
     throw InputError(source_ + ":" + std::to_string(l.number) + ": " + what);
+  }
+
+  // Every atom is a line of at least 7 numbers ("1 1 1 1 1 1 1\n", 14 bytes), so a count the file cannot
+  // hold is refused here, before memory for it is reserved (4000000000 atoms: std::bad_alloc otherwise).
+  void check_atom_count(const Line& l, std::int64_t count) const {
+    constexpr std::int64_t min_line_bytes = 14;
+    const auto bytes = static_cast<std::int64_t>(text_.size());
+    if (count > bytes / min_line_bytes)
+      fail(l, "the header says " + std::to_string(count) + " atoms, more than a file of " +
+                  std::to_string(bytes) + " bytes can hold (an atom line has at least " +
+                  std::to_string(min_line_bytes) + ")");
   }
 
   static std::string joined(const std::vector<std::string_view>& t, std::size_t from) {
@@ -281,10 +296,10 @@ private:
   std::vector<Line> lines_;
 };
 
-
 } // namespace
 
 LiggghtsData read_liggghts_data(const std::filesystem::path& path) {
+  require_regular_if_exists(path, "the LIGGGHTS data file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open the file");
   std::stringstream buffer;
@@ -323,6 +338,5 @@ void write_liggghts_data(const std::filesystem::path& path, const LiggghtsData& 
     }
   });
 }
-
 
 } // namespace dosator
