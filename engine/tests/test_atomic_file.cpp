@@ -10,8 +10,10 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -125,13 +127,18 @@ TEST_F(AtomicFile, ReplaceHandsTheWriterATemporaryPathInTheSameFolder) {
   EXPECT_TRUE(test::no_temp_files(dir));
 }
 
-// Issue 14: an output that exists and is not a regular file is refused by name, and is left as it was.
+// Issue 14: an output that exists and is not a regular file is refused by name, and is left as it was. The
+// device is one of our own (the null device's numbers, made where mknod is allowed, as root in CI): never
+// /dev/null itself, which a writer that replaces outputs would destroy.
 TEST_F(AtomicFile, NonRegularOutputsAreRefused) {
   const fs::path fifo = dir / "pipe";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const fs::path folder = dir / "folder";
   fs::create_directory(folder);
-  for (const fs::path& p : {fifo, folder, fs::path("/dev/null")}) {
+  std::vector<fs::path> outputs = {fifo, folder};
+  const fs::path device = dir / "null";
+  if (::mknod(device.c_str(), S_IFCHR | 0600, ::makedev(1, 3)) == 0) outputs.push_back(device);
+  for (const fs::path& p : outputs) {
     const std::string msg =
         test::thrown([&] { write_file_atomically(p, [](std::ostream& o) { o << "x"; }); });
     EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
@@ -139,7 +146,9 @@ TEST_F(AtomicFile, NonRegularOutputsAreRefused) {
   }
   EXPECT_TRUE(fs::is_fifo(fifo));
   EXPECT_TRUE(fs::is_directory(folder));
-  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  if (outputs.size() == 3) {
+    EXPECT_TRUE(fs::is_character_file(device));
+  }
   EXPECT_TRUE(test::no_temp_files(dir));
 }
 

@@ -1,0 +1,103 @@
+#!/bin/bash
+# Issue 14 item 7: file names with quotes, spaces, ';' and '$(...)' work in every command, and nothing in
+# them is executed (dosator plot used to build a shell command). A marker file PWNED appears if a shell ran
+# any part of a name. Usage: bash hostile_names.sh DOSATOR_PROGRAM SCRATCH_DIR
+set -u
+program=$1 scratch=$2
+rm -rf "$scratch" && mkdir -p "$scratch" && cd "$scratch" || exit 1
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+run() { "$@" > out.log 2>&1 || fail "exit $?: $* ($(tail -1 out.log))"; }
+
+q="bob's run" dq='a "quoted" name' semi='x.png'"'"'; touch PWNED; echo '"'"'' sub='$(touch PWNED) `touch PWNED`'
+printf 'model = "hertz"\n' > "$q case.toml"
+cat > "$dq bed.toml" <<'TOML'
+model = "luding"
+seed = 3
+dt = 1e-06
+[box]
+size_x = 2.5e-3
+size_y = 2.5e-3
+[particles]
+density = 1539.0
+diameters = [300e-6, 400e-6]
+number_fractions = [0.5, 0.5]
+[bed]
+height = 1.0e-3
+settling_velocity = 0.8
+insertion_solid_fraction = 0.33
+[luding]
+k1 = 100.0
+k2max = 800.0
+kc = 33.0
+phi_f = 0.05
+f0 = -0.00027
+restitution = 0.8
+mu_s = 0.8
+mu_d = 0.3
+f_k = 0.8
+f_gamma = 0.2
+TOML
+cat > "$sub run.toml" <<'TOML'
+model = "luding"
+dt = 1e-06
+[process]
+machine_speed = 2500.0
+gap = 0.2e-3
+[tube]
+inner_diameter = 1.0e-3
+chamber_length = 0.5e-3
+wall_thickness = 0.3e-3
+[output]
+every = 250
+[luding]
+k1 = 100.0
+k2max = 800.0
+kc = 33.0
+phi_f = 0.05
+f0 = -0.00027
+restitution = 0.8
+mu_s = 0.8
+mu_d = 0.3
+f_k = 0.8
+f_gamma = 0.2
+TOML
+
+run "$program" contact "$q case.toml" --out "$semi.csv" --quiet
+run "$program" bed "$dq bed.toml" --out "$q bed.h5" --quiet --threads 1
+run "$program" dose "$sub run.toml" --bed "$q bed.h5" --out "$semi trace.h5" --quiet --threads 1
+run "$program" export "$semi trace.h5" --out "$sub.csv"
+run "$program" export-liggghts "$q bed.h5" --out "$dq.data" --quiet
+run "$program" import-liggghts "$dq.data" --out "$sub bed.h5" --quiet
+run "$program" step "$sub bed.h5" --model luding --steps 2 --out "$semi stepped.h5"
+for f in "$semi.csv" "$q bed.h5" "$semi trace.h5" "$sub.csv" "$dq.data" "$sub bed.h5" "$semi stepped.h5"; do
+  [ -s "$f" ] || fail "not written: $f"
+done
+
+# plot through a stand-in script that records its argv (this check needs neither h5py nor matplotlib):
+# every name must arrive as one argument, unchanged.
+mkdir -p scripts
+cat > scripts/plot_trace.py <<'PY'
+import sys
+args = sys.argv[1:]
+out = args[args.index("--out") + 1]
+with open("argv.txt", "w") as f:
+    f.write("\n".join(args[args.index("--") + 1:]) + "\n")
+with open(out, "wb") as f:
+    f.write(b"png")
+PY
+DOSATOR_SCRIPT_DIR=$PWD/scripts run "$program" plot "$semi trace.h5" --out "$semi"
+[ -s "$semi" ] || fail "plot: not written: $semi"
+printf '%s\n' "$semi trace.h5" > expected_argv.txt
+cmp -s argv.txt expected_argv.txt || fail "plot: the script got other arguments: $(cat argv.txt 2> /dev/null)"
+# And the real script when its modules are there.
+if /usr/bin/python3 -c 'import h5py, matplotlib' 2> /dev/null; then
+  run "$program" plot "$semi trace.h5" --out "$q plot.png"
+  [ -s "$q plot.png" ] || fail "plot: not written: $q plot.png"
+else
+  echo "note: h5py or matplotlib missing: the real plot script is not run"
+fi
+
+if find . / -maxdepth 1 -name PWNED 2> /dev/null | grep -q .; then fail "a file name was executed (PWNED exists)"; fi
+[ "$failures" -eq 0 ] && echo "hostile_names: every command worked, nothing was executed"
+exit $((failures > 0))

@@ -1,0 +1,96 @@
+#!/bin/bash
+# Issue 14 item 2: an output that is also an input (the same path, another spelling, a hard link, a symlink,
+# export's default TRACE.csv) is refused with exit 2 before any work, and the input is byte-identical
+# afterwards. Usage: bash output_is_input.sh DOSATOR_PROGRAM SCRATCH_DIR
+set -u
+program=$1 scratch=$2
+rm -rf "$scratch" && mkdir -p "$scratch" && cd "$scratch" || exit 1
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# Small inputs: a contact case, a bed of ~130 particles and a short dose (seconds each).
+printf 'model = "hertz"\n' > case.toml
+cat > bed.toml <<'TOML'
+model = "luding"
+seed = 3
+dt = 1e-06
+[box]
+size_x = 2.5e-3
+size_y = 2.5e-3
+[particles]
+density = 1539.0
+diameters = [300e-6, 400e-6]
+number_fractions = [0.5, 0.5]
+[bed]
+height = 1.0e-3
+settling_velocity = 0.8
+insertion_solid_fraction = 0.33
+[luding]
+k1 = 100.0
+k2max = 800.0
+kc = 33.0
+phi_f = 0.05
+f0 = -0.00027
+restitution = 0.8
+mu_s = 0.8
+mu_d = 0.3
+f_k = 0.8
+f_gamma = 0.2
+TOML
+sed -e '/^seed\|^\[box\]\|^size_\|^\[particles\]\|^density\|^diameters\|^number_\|^\[bed\]\|^height\|^settling\|^insertion/d' \
+  bed.toml > run.toml
+cat >> run.toml <<'TOML'
+[process]
+machine_speed = 2500.0
+gap = 0.2e-3
+[tube]
+inner_diameter = 1.0e-3
+chamber_length = 0.5e-3
+wall_thickness = 0.3e-3
+[output]
+every = 250
+TOML
+"$program" bed bed.toml --out bed.h5 --quiet --threads 1 || { echo "FAIL: cannot make the bed"; exit 1; }
+"$program" dose run.toml --bed bed.h5 --out trace.h5 --quiet --threads 1 || { echo "FAIL: cannot dose"; exit 1; }
+"$program" export-liggghts bed.h5 --out bed.data --quiet || { echo "FAIL: cannot export"; exit 1; }
+cp trace.h5 trace.csv # a trace whose name ends in .csv: export's default output is the trace itself
+ln -f bed.h5 bed_hard.h5
+ln -sf bed.h5 bed_link.h5
+mkdir -p sub
+
+# expect_refused INPUT COMMAND...: exit 2 and INPUT byte-identical afterwards.
+expect_refused() {
+  local input=$1
+  shift
+  local before after rc
+  before=$(sha256sum < "$input")
+  "$@" > out.log 2>&1
+  rc=$?
+  after=$(sha256sum < "$input")
+  [ "$rc" -eq 2 ] || fail "exit $rc (expected 2): $* ($(tail -1 out.log))"
+  [ "$before" = "$after" ] || fail "the input $input changed: $*"
+  grep -q "same file" out.log || fail "no 'same file' in the message of: $* ($(tail -1 out.log))"
+}
+
+expect_refused case.toml "$program" contact case.toml --out case.toml
+expect_refused case.toml "$program" contact case.toml --out sub/../case.toml
+expect_refused bed.toml "$program" bed bed.toml --out bed.toml
+expect_refused bed.h5 "$program" dose run.toml --bed bed.h5 --out bed.h5
+expect_refused run.toml "$program" dose run.toml --bed bed.h5 --out run.toml
+expect_refused bed.h5 "$program" dose run.toml --bed bed.h5 --out bed_hard.h5
+cp bed.h5 t2.h5.checkpoint.h5 # a bed at the path of the checkpoint that --out t2.h5 writes
+expect_refused t2.h5.checkpoint.h5 "$program" dose run.toml --bed t2.h5.checkpoint.h5 --out t2.h5
+expect_refused trace.h5 "$program" export trace.h5 --out trace.h5
+expect_refused trace.csv "$program" export trace.csv
+expect_refused bed.h5 "$program" export-liggghts bed.h5 --out bed.h5
+expect_refused bed.h5 "$program" export-liggghts bed.h5 --out bed_link.h5
+expect_refused bed.data "$program" import-liggghts bed.data --out bed.data
+expect_refused trace.h5 "$program" plot trace.h5 --out trace.h5
+expect_refused bed.h5 "$program" step bed.h5 --model luding --steps 1 --out bed.h5
+expect_refused bed.h5 "$program" step bed_link.h5 --model luding --steps 1 --out bed_hard.h5
+
+# Different files still work (the check is not too eager).
+"$program" export trace.h5 --out copy.csv > out.log 2>&1 || fail "export to another file: $(tail -1 out.log)"
+[ -L bed_link.h5 ] || fail "bed_link.h5 is no longer a symlink"
+[ "$failures" -eq 0 ] && echo "output_is_input: all refused, inputs unchanged"
+exit $((failures > 0))
