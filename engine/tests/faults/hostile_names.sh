@@ -94,6 +94,15 @@ cmp -s argv.txt expected_argv.txt || fail "plot: the script got other arguments:
 if /usr/bin/python3 -c 'import h5py, matplotlib' 2> /dev/null; then
   run "$program" plot "$semi trace.h5" --out "$q plot.png"
   [ -s "$q plot.png" ] || fail "plot: not written: $q plot.png"
+  # A failing plot (a trace without rho_rel) is one line naming the file, exit 1, no traceback.
+  cp "$semi trace.h5" "$q no rho.h5"
+  /usr/bin/python3 -c 'import h5py, sys; f = h5py.File(sys.argv[1], "a"); del f["trace/rho_rel"]' "$q no rho.h5"
+  "$program" plot "$q no rho.h5" --out "$q failed.png" > out.log 2>&1
+  rc=$?
+  [ "$rc" -eq 1 ] || fail "a failing plot exits $rc (expected 1)"
+  [ "$(wc -l < out.log)" -eq 1 ] && grep -qF "plot_trace.py: $q no rho.h5: KeyError" out.log \
+    || fail "a failing plot does not say why in one line: $(cat out.log)"
+  [ ! -e "$q failed.png" ] || fail "a failing plot left $q failed.png"
 else
   echo "note: h5py or matplotlib missing: the real plot script is not run"
 fi
