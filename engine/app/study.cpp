@@ -3,18 +3,15 @@
 #include "scripts.hpp"
 #include "subcommand.hpp"
 
+#include "dosator/io/child_process.hpp"
 #include "dosator/validation/study.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <memory>
-#include <spawn.h>
 #include <stdexcept>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
-
-extern char** environ; // NOLINT: POSIX
 
 namespace dosator::app {
 
@@ -27,17 +24,8 @@ void plot_study(const std::filesystem::path& csv, const std::vector<std::filesys
   std::vector<std::string> argv{"/usr/bin/python3", script, csv.string(), "--out", dir.string()};
   for (const auto& t : traces)
     argv.push_back(t.string());
-  std::vector<char*> args;
-  for (std::string& a : argv)
-    args.push_back(a.data());
-  args.push_back(nullptr);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, argv[0].c_str(), nullptr, nullptr, args.data(), environ) != 0)
-    throw std::runtime_error("cannot start " + argv[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error(script + " failed");
+  const int status = run_child(argv); // an argument list, no shell (io/child_process.hpp)
+  if (status != 0) throw std::runtime_error(script + ": exited with status " + std::to_string(status));
 }
 
 } // namespace

@@ -270,3 +270,21 @@ TEST(Dose, BadConfigurationIsRefused) {
   EXPECT_THROW(load_bed_config(dir / "bed.toml", {"particles.number_fractions=[0.5, 0.5]"}), InputError);
   fs::remove_all(dir);
 }
+
+TEST(Dose, AGapAboveTheStartNamesTheRunFile) {
+  // z_e = 1 m lies above z0 = bed height + 1 mm: the motion (Eq. 30) has no solution. The message must name
+  // the run file and the keys (issue 14: it named neither).
+  const fs::path dir = temp_dir("gap");
+  const fs::path bed = make_bed(dir, 1);
+  const DoseConfig c = run_config(dir, {"process.gap=1"});
+  try {
+    run_dose(c, bed, dir / "gap.h5", {});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind((dir / "run.toml").string(), 0), 0u) << m;
+    EXPECT_NE(m.find("gap"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(fs::exists(dir / "gap.h5"));
+  fs::remove_all(dir);
+}

@@ -109,8 +109,14 @@ BedFile read_bed(const std::filesystem::path& path, const DoseConfig& c) {
 // The tube's path (Eq. 26-30). z0 = h + 1 mm unless given.
 MotionProfile dose_motion(const DoseConfig& c, double bed_height) {
   const double z0 = c.start_height > 0 ? c.start_height : bed_height + 1e-3;
-  return c.profile == MotionKind::sinusoidal ? sinusoidal_motion(c.machine_speed, z0, c.gap, c.mean_speed)
-                                             : constant_speed_motion(c.constant_speed, z0, c.gap);
+  try {
+    return c.profile == MotionKind::sinusoidal ? sinusoidal_motion(c.machine_speed, z0, c.gap, c.mean_speed)
+                                               : constant_speed_motion(c.constant_speed, z0, c.gap);
+  } catch (const InputError& e) {
+    // The motion knows the numbers, not the file: name the run file and the keys that set them.
+    throw InputError(c.source +
+                     ": [process] gap = z_e, start_height = z0 (default: bed height + 1 mm): " + e.what());
+  }
 }
 
 // The tube on the vertical axis through the centre of the bed's box, which it must fit.
@@ -278,6 +284,8 @@ void DoseRun::start() {
 
 void DoseRun::resume() {
   ResumePoint p = read_checkpoint(checkpoint_);
+  // The seal guards the bytes; this guards the meaning (particles move in a dose: no bed-height limit).
+  check_particles(p.state.particles, bed_particle_limits(bed_, false), checkpoint_.file.string());
   sim_.restore(std::move(p.state));
   recorder_.restore(p.partial, checkpoint_.file);
   if (auto w = p.partial.number_attributes.find("wall_seconds"); w != p.partial.number_attributes.end())
