@@ -1,5 +1,7 @@
 #include "dosator/io/atomic_file.hpp"
 
+#include "dosator/io/test_hooks.hpp"
+
 #include "dosator/error.hpp"
 #include "dosator/io/paths.hpp"
 
@@ -114,6 +116,7 @@ void replace_file_atomically(const std::filesystem::path& path,
     fill(tmp);
     // Data on disk before the rename makes it visible: a crash leaves the old file or the new one.
     flush_to_disk(tmp, path, false);
+    test_kill_point("before-rename:" + path.filename().string()); // fault tests only (io/test_hooks.hpp)
     std::error_code ec;
     std::filesystem::rename(tmp, target, ec);
     if (ec) throw std::runtime_error(path.string() + ": cannot rename the temporary file: " + ec.message());

@@ -7,6 +7,7 @@
 #include "dosator/io/law_config.hpp"
 #include "dosator/io/lock_file.hpp"
 #include "dosator/io/state_file.hpp"
+#include "dosator/io/test_hooks.hpp"
 #include "dosator/process/bed_file.hpp"
 #include "dosator/process/bed_simulation.hpp"
 #include "dosator/process/dose_checkpoint.hpp"

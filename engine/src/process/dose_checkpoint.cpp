@@ -33,10 +33,8 @@ void check_bed(const DoseCheckpoint& ck, std::map<std::string, std::string>& tex
 void write_checkpoint(const DoseCheckpoint& ck, const Simulation::State& state, const Trace& partial) {
   const std::map<std::string, std::string> text{
       {"config", ck.config_text}, {"bed", ck.bed}, {"bed_digest", ck.bed_digest.hex()}};
-  write_state(ck.file, state, text, {}, [&](const h5::Group& root) {
-    write_trace_group(root, partial_trace_group, partial, ck.file);
-    test_kill_point("checkpoint-unrenamed");
-  });
+  write_state(ck.file, state, text, {},
+              [&](const h5::Group& root) { write_trace_group(root, partial_trace_group, partial, ck.file); });
 }
 
 ResumePoint read_checkpoint(const DoseCheckpoint& ck) {
@@ -66,16 +64,6 @@ ResumePoint read_checkpoint(const DoseCheckpoint& ck) {
                      " does not end at the checkpoint's step " + std::to_string(r.state.steps) +
                      "; start without --resume");
   return r;
-}
-
-void test_kill_point(const char* point) {
-  static const char* const request = std::getenv("DOSATOR_TEST_KILL_AT"); // NOLINT(concurrency-mt-unsafe)
-  if (request == nullptr) return;
-  static std::map<std::string, long> passes;
-  const std::string spec = request, name = point;
-  const std::size_t colon = spec.rfind(':');
-  if (colon == std::string::npos || spec.compare(0, colon, name) != 0) return;
-  if (++passes[name] == std::atol(spec.c_str() + colon + 1)) std::raise(SIGKILL);
 }
 
 } // namespace dosator

@@ -95,8 +95,13 @@ if /usr/bin/python3 -c 'import h5py, matplotlib' 2> /dev/null; then
   run "$program" plot "$semi trace.h5" --out "$q plot.png"
   [ -s "$q plot.png" ] || fail "plot: not written: $q plot.png"
   # A failing plot (a trace without rho_rel) is one line naming the file, exit 1, no traceback.
-  cp "$semi trace.h5" "$q no rho.h5"
-  /usr/bin/python3 -c 'import h5py, sys; f = h5py.File(sys.argv[1], "a"); del f["trace/rho_rel"]' "$q no rho.h5"
+  # (h5py writes a plain copy without the column; `dosator seal` seals it so that the program reads it.)
+  /usr/bin/python3 -c 'import h5py, sys
+src, dst = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "w")
+for k, v in src.attrs.items(): dst.attrs[k] = v
+src.copy("trace", dst)
+del dst["trace/rho_rel"]' "$semi trace.h5" "$q no rho.h5"
+  "$program" seal "$q no rho.h5" > /dev/null
   "$program" plot "$q no rho.h5" --out "$q failed.png" > out.log 2>&1
   rc=$?
   [ "$rc" -eq 1 ] || fail "a failing plot exits $rc (expected 1)"

@@ -57,12 +57,12 @@ rm -f run.h5
 echo "$kills kills ($in_write during a write), $completed complete traces, all bitwise the uninterrupted one"
 
 # Kills at fixed points of the 3rd checkpoint write, then --resume.
-for point in checkpoint-unrenamed checkpoint-written; do
+for point in before-rename:run.h5.checkpoint.h5 checkpoint-written; do
   { DOSATOR_TEST_KILL_AT="$point:3" "$DOSATOR" dose run.toml --bed bed.h5 --out run.h5 --quiet "${SET[@]}"; } 2>/dev/null
   rc=$?
   [ "$rc" -eq 137 ] || fail "$point: the run was not killed by the test hook (exit $rc)"
   [ -e run.h5.checkpoint.h5 ] || fail "$point: no checkpoint after the kill"
-  if [ "$point" = checkpoint-unrenamed ]; then
+  if [ "$point" = before-rename:run.h5.checkpoint.h5 ]; then
     ls run.h5.checkpoint.h5.tmp.* >/dev/null 2>&1 || fail "$point: the killed write left no temporary file"
   fi
   "$DOSATOR" dose run.toml --bed bed.h5 --out run.h5 --quiet "${SET[@]}" --resume || fail "$point: --resume failed"

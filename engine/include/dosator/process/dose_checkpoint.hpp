@@ -35,11 +35,4 @@ struct ResumePoint {
 // bed), has no partial trace, or its partial trace does not end at the state's step.
 ResumePoint read_checkpoint(const DoseCheckpoint& ck);
 
-// Test hook for the fault tests (engine/tests/faults/kill_resume.sh, docs/bed-and-dose.md): with the
-// environment variable DOSATOR_TEST_KILL_AT="<point>:<n>", the n-th pass through `point` (counted per
-// process) kills this process with SIGKILL. Without the variable (every normal run) it does nothing.
-// Points: "checkpoint-unrenamed" (the new checkpoint is complete in its temporary file, not yet renamed),
-// "checkpoint-written" (renamed, the partial trace copy at --out not yet written).
-void test_kill_point(const char* point);
-
 } // namespace dosator
