@@ -14,7 +14,6 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
-#include <thread>
 
 namespace fs = std::filesystem;
 
@@ -32,23 +31,10 @@ PointSummary summarise_trace(const fs::path& trace, double x) {
 
 namespace {
 
-struct Settings {
-  fs::path work, report, program;
-  int threads = 1;
-  bool reuse = true;
-};
+using Settings = JobSettings;
 
 Settings settle(const SweepStudy& s, const StudyOptions& o) {
-  if (o.jobs < 1) throw InputError("--jobs " + std::to_string(o.jobs) + ": must be >= 1");
-  if (o.threads < 0) throw InputError("--threads " + std::to_string(o.threads) + ": must be >= 0");
-  Settings x;
-  x.work = fs::absolute(o.work.empty() ? fs::path("out/study") / s.name : o.work);
-  x.report = fs::absolute(o.report.empty() ? x.work / "report" : o.report);
-  x.program = o.program.empty() ? fs::read_symlink("/proc/self/exe") : o.program;
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  x.threads = o.threads > 0 ? o.threads : std::max(1, static_cast<int>(cores) / o.jobs);
-  x.reuse = !o.fresh;
-  return x;
+  return settle_jobs(o.work, fs::path("out/study") / s.name, o.report, o.program, o.jobs, o.threads, o.fresh);
 }
 
 std::string point_name(const SweepPoint& p) {

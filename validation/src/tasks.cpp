@@ -1,9 +1,11 @@
 // Child processes and the job scheduler of `dosator validate`.
 #include "tasks.hpp"
 
+#include "dosator/error.hpp"
 #include "dosator/io/config.hpp"
 #include "dosator/io/hdf5.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <csignal>
@@ -98,6 +100,21 @@ bool complete_trace(const fs::path& trace) {
   } catch (const std::exception&) {
     return false;
   }
+}
+
+JobSettings settle_jobs(const fs::path& work, const fs::path& default_work, const fs::path& report,
+                        const fs::path& program, int jobs, int threads, bool fresh) {
+  if (jobs < 1) throw InputError("--jobs " + std::to_string(jobs) + ": must be >= 1");
+  if (threads < 0) throw InputError("--threads " + std::to_string(threads) + ": must be >= 0");
+  JobSettings x;
+  x.work = fs::absolute(work.empty() ? default_work : work);
+  x.report = fs::absolute(report.empty() ? x.work / "report" : report);
+  x.program = program.empty() ? fs::read_symlink("/proc/self/exe") : program;
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  x.threads = threads > 0 ? threads : std::max(1, static_cast<int>(cores) / jobs);
+  x.jobs = jobs;
+  x.reuse = !fresh;
+  return x;
 }
 
 void reuse_or_resume(Task& dose, const std::string& config, bool allowed) {

@@ -46,6 +46,18 @@ bool complete_trace(const std::filesystem::path& trace);
 // (the dose itself checks the checkpoint against the bed's content).
 void reuse_or_resume(Task& dose, const std::string& config, bool allowed);
 
+// What a command that runs tasks (calibrate, study) settles from its options before anything runs.
+struct JobSettings {
+  std::filesystem::path work, report, program; // absolute
+  int threads = 1, jobs = 1;                   // threads per job: --threads, or cores / jobs
+  bool reuse = true;                           // not --fresh
+};
+// InputError for --jobs < 1 or --threads < 0; work = `work` or default_work, report = `report` or
+// <work>/report, program = `program` or this executable.
+JobSettings settle_jobs(const std::filesystem::path& work, const std::filesystem::path& default_work,
+                        const std::filesystem::path& report, const std::filesystem::path& program, int jobs,
+                        int threads, bool fresh);
+
 // Runs the tasks, at most `jobs` at once: beds first, then the ready runs, the most expensive first. SIGINT
 // and SIGTERM (handled while it runs) stop the running children, which write checkpoints. Returns false if
 // interrupted.
