@@ -68,6 +68,7 @@ Analysis analyse(const Study& s, const std::vector<std::vector<double>>& respons
   std::vector<doe::Target> targets;
   for (std::size_t k = 0; k < s.responses.size(); ++k) {
     std::vector<double> y;
+    y.reserve(responses.size());
     for (const auto& row : responses)
       y.push_back(row[k]);
     a.per_response.push_back(analyse_response(s, y));

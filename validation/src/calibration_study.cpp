@@ -107,12 +107,6 @@ doe::Design read_design(TableReader& r, const std::string& where, int k) {
   throw InputError(where + ": design = \"" + kind + "\": full, fractional or ofat");
 }
 
-fs::path config_path(const fs::path& study_dir, const std::string& text, const std::string& where) {
-  const fs::path p = fs::absolute(study_dir / text).lexically_normal();
-  if (!fs::is_regular_file(p)) throw InputError(where + ": " + p.string() + " is not a file");
-  return p;
-}
-
 // Every factor at both levels through the engine's own readers: a key a configuration does not know, or a
 // level it rejects, is reported before anything runs.
 void check_levels(const Study& s) {
@@ -141,7 +135,7 @@ Study load_study(const fs::path& file) {
   TableReader r(root, where);
   s.name = r.string("name", true);
   s.description = r.string("description", false);
-  s.bed_config = config_path(dir, r.string("bed", true), where + ": bed");
+  s.bed_config = existing_file(dir, r.string("bed", true), where + ": bed");
   s.bed_sets = r.strings("bed_set");
   s.run_sets = r.strings("run_set");
   s.model_order = static_cast<int>(r.integer("model_order", false, 2));
@@ -152,7 +146,7 @@ Study load_study(const fs::path& file) {
     for (const toml::node& n : *a) {
       TableReader rr(*n.as_table(), where + ": [[run]]");
       StudyRun run{rr.string("name", true), {}};
-      run.config = config_path(dir, rr.string("config", true), where + ": [[run]] " + run.name);
+      run.config = existing_file(dir, rr.string("config", true), where + ": [[run]] " + run.name);
       rr.finish();
       if (!names.insert(run.name).second) throw InputError(where + ": two [[run]] named " + run.name);
       s.runs.push_back(run);

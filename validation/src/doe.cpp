@@ -229,7 +229,7 @@ std::vector<Effect> effects(const Design& d, const std::vector<double>& response
   std::vector<Effect> out;
   if (d.kind == DesignKind::ofat) {
     for (int i = 0; i < d.factor_count; ++i) {
-      const auto low = static_cast<std::size_t>(1 + 2 * i);
+      const std::size_t low = 1 + 2 * static_cast<std::size_t>(i);
       out.push_back({Term{1} << i, responses[low + 1] - responses[low]});
     }
     return out;

@@ -92,6 +92,7 @@ double median(std::vector<double> v) {
 std::vector<double> deviations(const std::vector<double>& x) {
   const double m = median(x);
   std::vector<double> d;
+  d.reserve(x.size());
   for (double v : x)
     d.push_back(std::fabs(v - m));
   return d;

@@ -89,12 +89,6 @@ void check_points(const SweepStudy& s) {
   }
 }
 
-fs::path existing(const fs::path& dir, const std::string& text, const std::string& where) {
-  const fs::path p = fs::absolute(dir / text).lexically_normal();
-  if (!fs::is_regular_file(p)) throw InputError(where + ": " + p.string() + " is not a file");
-  return p;
-}
-
 } // namespace
 
 SweepStudy load_sweep_study(const fs::path& file) {
@@ -106,8 +100,8 @@ SweepStudy load_sweep_study(const fs::path& file) {
   s.name = r.string("name", true);
   s.description = r.string("description", false);
   s.thesis = r.string("thesis", false);
-  s.bed_config = existing(s.file.parent_path(), r.string("bed", true), where + ": bed");
-  s.run_config = existing(s.file.parent_path(), r.string("run", true), where + ": run");
+  s.bed_config = existing_file(s.file.parent_path(), r.string("bed", true), where + ": bed");
+  s.run_config = existing_file(s.file.parent_path(), r.string("run", true), where + ": run");
   s.bed_sets = r.strings("bed_set");
   s.run_sets = r.strings("run_set");
   const toml::table* sweep = r.table("sweep");

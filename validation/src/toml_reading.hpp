@@ -96,6 +96,14 @@ private:
   std::set<std::string> used_;
 };
 
+// `text` relative to `dir`, made absolute; InputError naming `where` if it is not a regular file.
+inline std::filesystem::path existing_file(const std::filesystem::path& dir, const std::string& text,
+                                           const std::string& where) {
+  std::filesystem::path p = std::filesystem::absolute(dir / text).lexically_normal();
+  if (!std::filesystem::is_regular_file(p)) throw InputError(where + ": " + p.string() + " is not a file");
+  return p;
+}
+
 inline const toml::array* array_of_tables(const toml::table& root, const std::string& key,
                                           const std::string& where) {
   const toml::node* n = root.get(key);
