@@ -2,42 +2,14 @@
 # Issue 14 item 7: file names with quotes, spaces, ';' and '$(...)' work in every command, and nothing in
 # them is executed (dosator plot used to build a shell command). A marker file PWNED appears if a shell ran
 # any part of a name. Usage: bash hostile_names.sh DOSATOR_PROGRAM SCRATCH_DIR
-set -u
-program=$1 scratch=$2
-rm -rf "$scratch" && mkdir -p "$scratch" && cd "$scratch" || exit 1
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# shellcheck source-path=SCRIPTDIR source=lib/tiny_inputs.bash
+source "$(dirname "$0")/lib/tiny_inputs.bash"
+fault_script_start "$@"
 run() { "$@" > out.log 2>&1 || fail "exit $?: $* ($(tail -1 out.log))"; }
 
 q="bob's run" dq='a "quoted" name' semi='x.png'"'"'; touch PWNED; echo '"'"'' sub='$(touch PWNED) `touch PWNED`'
 printf 'model = "hertz"\n' > "$q case.toml"
-cat > "$dq bed.toml" <<'TOML'
-model = "luding"
-seed = 3
-dt = 1e-06
-[box]
-size_x = 2.5e-3
-size_y = 2.5e-3
-[particles]
-density = 1539.0
-diameters = [300e-6, 400e-6]
-number_fractions = [0.5, 0.5]
-[bed]
-height = 1.0e-3
-settling_velocity = 0.8
-insertion_solid_fraction = 0.33
-[luding]
-k1 = 100.0
-k2max = 800.0
-kc = 33.0
-phi_f = 0.05
-f0 = -0.00027
-restitution = 0.8
-mu_s = 0.8
-mu_d = 0.3
-f_k = 0.8
-f_gamma = 0.2
-TOML
+write_tiny_bed "$dq bed.toml"
 cat > "$sub run.toml" <<'TOML'
 model = "luding"
 dt = 1e-06

@@ -2,11 +2,9 @@
 # Issue 14 item 10: `dosator bed` and `dosator step` stop cleanly on SIGINT and SIGTERM: exit 130, a message
 # that says so, and no output (a bed that has not settled, or a bed advanced by some of the steps asked
 # for, is not the file asked for), no temporary left. Usage: bash interrupt_bed_step.sh DOSATOR_PROGRAM SCRATCH
-set -u
-program=$1 scratch=$2
-rm -rf "$scratch" && mkdir -p "$scratch" && cd "$scratch" || exit 1
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# shellcheck source-path=SCRIPTDIR source=lib/tiny_inputs.bash
+source "$(dirname "$0")/lib/tiny_inputs.bash"
+fault_script_start "$@"
 cat > bed.toml <<'TOML'
 model = "luding"
 seed = 3

@@ -2,41 +2,13 @@
 # Issue 14 item 2: an output that is also an input (the same path, another spelling, a hard link, a symlink,
 # export's default TRACE.csv) is refused with exit 2 before any work, and the input is byte-identical
 # afterwards. Usage: bash output_is_input.sh DOSATOR_PROGRAM SCRATCH_DIR
-set -u
-program=$1 scratch=$2
-rm -rf "$scratch" && mkdir -p "$scratch" && cd "$scratch" || exit 1
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# shellcheck source-path=SCRIPTDIR source=lib/tiny_inputs.bash
+source "$(dirname "$0")/lib/tiny_inputs.bash"
+fault_script_start "$@"
 
 # Small inputs: a contact case, a bed of ~130 particles and a short dose (seconds each).
 printf 'model = "hertz"\n' > case.toml
-cat > bed.toml <<'TOML'
-model = "luding"
-seed = 3
-dt = 1e-06
-[box]
-size_x = 2.5e-3
-size_y = 2.5e-3
-[particles]
-density = 1539.0
-diameters = [300e-6, 400e-6]
-number_fractions = [0.5, 0.5]
-[bed]
-height = 1.0e-3
-settling_velocity = 0.8
-insertion_solid_fraction = 0.33
-[luding]
-k1 = 100.0
-k2max = 800.0
-kc = 33.0
-phi_f = 0.05
-f0 = -0.00027
-restitution = 0.8
-mu_s = 0.8
-mu_d = 0.3
-f_k = 0.8
-f_gamma = 0.2
-TOML
+write_tiny_bed bed.toml
 sed -e '/^seed\|^\[box\]\|^size_\|^\[particles\]\|^density\|^diameters\|^number_\|^\[bed\]\|^height\|^settling\|^insertion/d' \
   bed.toml > run.toml
 cat >> run.toml <<'TOML'
