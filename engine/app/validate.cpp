@@ -1,7 +1,9 @@
 // dosator validate: a validation suite of Table 4 (validation/README.md), run by dosator_validation.
 #include "subcommand.hpp"
 
+#include "console.hpp"
 #include "dosator/error.hpp"
+#include "dosator/io/paths.hpp"
 #include "dosator/validation/validation.hpp"
 
 #include <CLI/CLI.hpp>
@@ -29,7 +31,10 @@ int run_validate(ValidateArguments a) {
   if (vo.suite.empty() && a.manifest.empty())
     throw InputError("validate: give --suite NAME or --manifest FILE");
   if (!a.runs.empty()) vo.runs = validation::parse_run_list(a.runs);
-  if (!a.manifest.empty()) vo.manifest = a.manifest;
+  if (!a.manifest.empty()) {
+    check_files({{"--manifest", a.manifest}}, {});
+    vo.manifest = a.manifest;
+  }
   if (!a.validation_dir.empty()) vo.validation_dir = a.validation_dir;
   if (!a.work.empty()) vo.work = a.work;
   if (!a.report.empty()) vo.report = a.report;
@@ -52,8 +57,10 @@ Subcommand add_validate(CLI::App& app) {
   validate->add_option("--manifest", a->manifest, "a suite manifest file instead of --suite");
   validate->add_option("--runs", a->runs, "Table 4 runs, e.g. 1,8 or 1-4 (default: all)");
   validate->add_option("--model", vo.model, "luding, hertz or all (default all)");
-  validate->add_option("--jobs", vo.jobs, "runs at once, each a separate dosator process (default 1)");
-  validate->add_option("--threads", vo.threads, "OpenMP threads per job (default: cores / jobs)");
+  validate->add_option("--jobs", vo.jobs, "runs at once, each a separate dosator process (default 1)")
+      ->check(CLI::Range(1, 4096));
+  validate->add_option("--threads", vo.threads, "OpenMP threads per job (default or 0: cores / jobs)")
+      ->check(CLI::Validator(check_threads, "INT>=0"));
   validate->add_option("--work", a->work,
                        "folder for beds, traces and logs (default out/validation/<suite>)");
   validate->add_option("--report", a->report, "report folder (default validation/report)");
@@ -73,6 +80,15 @@ Subcommand add_validate(CLI::App& app) {
   validate->add_flag("--fresh", vo.fresh, "recreate every bed and trace (overrides the manifest's reuse)");
   validate->add_flag("--dry-run", vo.dry_run, "print the commands and the cost estimate, run nothing");
   validate->add_flag("--verbose", vo.verbose, "list every dataset in comparisons");
+  validate
+      ->add_option("--ensemble", vo.ensemble,
+                   "ensemble consistency test: N members per engine (distinct bed seeds) against --against")
+      ->check(CLI::Range(2, 1000));
+  validate->add_option("--against", vo.against, "the other dosator program of an --ensemble test")
+      ->check(CLI::ExistingFile);
+  validate
+      ->add_option("--alpha", vo.alpha, "family-wise false-alarm rate of an --ensemble test (default 0.01)")
+      ->check(CLI::Range(1e-6, 0.5));
   return {validate, [a] { return run_validate(*a); }};
 }
 

@@ -1,6 +1,11 @@
 // Child processes and the job scheduler of `dosator validate`.
 #include "tasks.hpp"
 
+#include "dosator/error.hpp"
+#include "dosator/io/config.hpp"
+#include "dosator/io/hdf5.hpp"
+
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <csignal>
@@ -78,8 +83,46 @@ std::string log_tail(const fs::path& log, std::size_t lines) {
   return out;
 }
 
+bool written_from(const fs::path& output, const std::string& config) {
+  if (!fs::exists(output)) return false;
+  try {
+    const h5::File f = h5::File::open(output);
+    return f.has_attribute("config") && same_configuration(f.string_attribute("config"), config);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 bool complete_trace(const fs::path& trace) {
-  return fs::exists(trace) && !fs::exists(fs::path(trace.string() + ".checkpoint.h5"));
+  if (!fs::exists(trace) || fs::exists(fs::path(trace.string() + ".checkpoint.h5"))) return false;
+  try {
+    return !h5::File::open(trace).has_attribute("partial"); // the copy of a checkpoint's partial trace
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+JobSettings settle_jobs(const fs::path& work, const fs::path& default_work, const fs::path& report,
+                        const fs::path& program, int jobs, int threads, bool fresh) {
+  if (jobs < 1) throw InputError("--jobs " + std::to_string(jobs) + ": must be >= 1");
+  if (threads < 0) throw InputError("--threads " + std::to_string(threads) + ": must be >= 0");
+  JobSettings x;
+  x.work = fs::absolute(work.empty() ? default_work : work);
+  x.report = fs::absolute(report.empty() ? x.work / "report" : report);
+  x.program = program.empty() ? fs::read_symlink("/proc/self/exe") : program;
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  x.threads = threads > 0 ? threads : std::max(1, static_cast<int>(cores) / jobs);
+  x.jobs = jobs;
+  x.reuse = !fresh;
+  return x;
+}
+
+void reuse_or_resume(Task& dose, const std::string& config, bool allowed) {
+  if (!allowed) return;
+  if (written_from(dose.output, config) && complete_trace(dose.output))
+    dose.state = TaskState::reused;
+  else if (written_from(dose.output.string() + ".checkpoint.h5", config)) // it holds the config, state, trace
+    dose.argv.emplace_back("--resume");
 }
 
 namespace {

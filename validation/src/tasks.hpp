@@ -35,8 +35,28 @@ bool wait_succeeded(pid_t pid);
 // The last `lines` lines of a log, indented for the summary.
 std::string log_tail(const std::filesystem::path& log, std::size_t lines);
 
-// A dose's trace is complete once its checkpoint is gone (the dose removes it at the end).
+// True if `output` (a bed or trace file) exists and was written from this configuration (same keys and
+// values, comments and number layout aside: same_configuration, io/config.hpp).
+bool written_from(const std::filesystem::path& output, const std::string& config);
+// A dose's trace is complete once its checkpoint is gone (the dose removes it at the end) and it is not
+// marked "partial".
 bool complete_trace(const std::filesystem::path& trace);
+// A dose task (argv ends with its options) on a bed that is not recomputed (`allowed`): reused when its trace
+// is complete and written from `config`, resumed (--resume appended) when its checkpoint was written from it
+// (the dose itself checks the checkpoint against the bed's content).
+void reuse_or_resume(Task& dose, const std::string& config, bool allowed);
+
+// What a command that runs tasks (calibrate, study) settles from its options before anything runs.
+struct JobSettings {
+  std::filesystem::path work, report, program; // absolute
+  int threads = 1, jobs = 1;                   // threads per job: --threads, or cores / jobs
+  bool reuse = true;                           // not --fresh
+};
+// InputError for --jobs < 1 or --threads < 0; work = `work` or default_work, report = `report` or
+// <work>/report, program = `program` or this executable.
+JobSettings settle_jobs(const std::filesystem::path& work, const std::filesystem::path& default_work,
+                        const std::filesystem::path& report, const std::filesystem::path& program, int jobs,
+                        int threads, bool fresh);
 
 // Runs the tasks, at most `jobs` at once: beds first, then the ready runs, the most expensive first. SIGINT
 // and SIGTERM (handled while it runs) stop the running children, which write checkpoints. Returns false if

@@ -9,6 +9,7 @@
 #include "dosator/io/trace_file.hpp"
 #include "dosator/validation/suite.hpp"
 #include "dosator/validation/table4.hpp"
+#include "ensemble_run.hpp"
 #include "report_files.hpp"
 #include "tasks.hpp"
 #include "text.hpp"
@@ -50,18 +51,6 @@ Settings settle(const Suite& suite, const ValidateOptions& o) {
   return s;
 }
 
-// True if `output` (a bed or trace file) exists and was written from this configuration (same keys and
-// values, comments and number layout aside: same_configuration).
-bool written_from(const fs::path& output, const std::string& config) {
-  if (!fs::exists(output)) return false;
-  try {
-    const h5::File f = h5::File::open(output);
-    return f.has_attribute("config") && same_configuration(f.string_attribute("config"), config);
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
 Task bed_task(const BedEntry& b, const Settings& s) {
   Task t;
   t.is_bed = true;
@@ -75,7 +64,8 @@ Task bed_task(const BedEntry& b, const Settings& s) {
 }
 
 // A dose run on the bed of task `bed`; reused when its trace is complete and written from the same
-// configuration on a reused bed, resumed when only a checkpoint is there.
+// configuration on a reused bed, resumed when its checkpoint (which the dose checks against the bed's
+// content) was written from that configuration.
 Task run_task(const RunEntry& e, int bed, const std::vector<Task>& tasks, const ValidateOptions& o,
               const Settings& s) {
   Task t;
@@ -91,14 +81,7 @@ Task run_task(const RunEntry& e, int bed, const std::vector<Task>& tasks, const 
     t.argv.emplace_back("--set");
     t.argv.push_back(set);
   }
-  const bool bed_reused = tasks[bed].state == TaskState::reused;
-  const fs::path checkpoint = t.output.string() + ".checkpoint.h5";
-  const bool same_config =
-      s.reuse && bed_reused && written_from(t.output, configuration_text(e.config, o.sets));
-  if (same_config && complete_trace(t.output))
-    t.state = TaskState::reused;
-  else if (same_config && fs::exists(checkpoint))
-    t.argv.emplace_back("--resume");
+  reuse_or_resume(t, configuration_text(e.config, o.sets), s.reuse && tasks[bed].state == TaskState::reused);
   return t;
 }
 
@@ -236,6 +219,8 @@ int run_validation(const ValidateOptions& o) {
   const Suite suite = load_suite(manifest);
   const std::vector<RunEntry> runs = select_runs(suite, o.runs, o.model);
   const Settings s = settle(suite, o);
+  if (o.ensemble > 0)
+    return run_ensemble(suite, runs, o, EnsembleSettings{s.work, s.program, s.threads, !o.fresh});
   std::vector<Task> tasks = plan_tasks(suite, runs, o, s);
   print_plan(suite, runs, tasks, o, s);
   if (o.dry_run) {
