@@ -4,6 +4,8 @@
 # then the unit tests again under AddressSanitizer and UndefinedBehaviorSanitizer, then the static checks.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+# ccache (when installed, ci/ccache-args.sh): paths relative to the checkout, so a clone elsewhere hits too.
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$root} CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
 cd "$root"
 start=$(date +%s)
 "$root/ci/install-deps.sh"
@@ -33,7 +35,7 @@ echo "== Unit tests under ASan + UBSan"
 # Only the executables that carry the unit label are built here.
 mkdir -p "$root/build-sanitize"
 cmake -S "$root" -B "$root/build-sanitize" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDOSATOR_SANITIZE=ON \
-  -DDOSATOR_BUILD_BENCH=OFF >"$root/build-sanitize/configure.log" 2>&1 || { cat "$root/build-sanitize/configure.log"; exit 1; }
+  -DDOSATOR_BUILD_BENCH=OFF $("$root/ci/ccache-args.sh") >"$root/build-sanitize/configure.log" 2>&1 || { cat "$root/build-sanitize/configure.log"; exit 1; }
 cmake --build "$root/build-sanitize" -j"$(nproc)" --target engine_tests analytic_tests validation_unit_tests
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir "$root/build-sanitize" -L unit --output-on-failure -j"$(nproc)"
