@@ -43,6 +43,11 @@ if(DOSATOR_CI_REFERENCES)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/report_from_ci.sh $<TARGET_FILE:dosator>
                    ${CMAKE_CURRENT_BINARY_DIR}/ci-report)
   set_tests_properties(validation.report PROPERTIES LABELS validation TIMEOUT 600)
+  # The dry run's plan counts what is left of a resumed run, and validate resumes it to the reference bits.
+  add_test(NAME validation.plan_resumed
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/plan_resumed.sh $<TARGET_FILE:dosator>
+                   ${CMAKE_CURRENT_BINARY_DIR}/ci-plan-resumed)
+  set_tests_properties(validation.plan_resumed PROPERTIES LABELS validation TIMEOUT 600)
 endif()
 
 # `dosator calibrate` end to end on a small study (validation/calibration/ci_luding_bed.toml, 6 small beds).

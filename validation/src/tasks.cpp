@@ -121,8 +121,19 @@ void reuse_or_resume(Task& dose, const std::string& config, bool allowed) {
   if (!allowed) return;
   if (written_from(dose.output, config) && complete_trace(dose.output))
     dose.state = TaskState::reused;
-  else if (written_from(dose.output.string() + ".checkpoint.h5", config)) // it holds the config, state, trace
+  else if (written_from(dose.output.string() + ".checkpoint.h5", config)) { // it holds the config, state, trace
     dose.argv.emplace_back("--resume");
+    dose.resumed_at_step = checkpoint_step(dose.output.string() + ".checkpoint.h5");
+  }
+}
+
+long checkpoint_step(const fs::path& checkpoint) {
+  try {
+    const h5::Group partial = h5::File::open(checkpoint).open_group("partial_trace"); // dose_checkpoint.cpp
+    return static_cast<long>(partial.double_attribute("steps"));
+  } catch (const std::exception&) {
+    return 0;
+  }
 }
 
 namespace {

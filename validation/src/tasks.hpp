@@ -18,7 +18,8 @@ struct Task {
   std::vector<std::string> argv;
   std::filesystem::path log, output;
   int dependency = -1; // index of the bed task a run needs
-  double cost = 0;
+  double cost = 0;          // particle-steps still to compute (a resumed run: after its checkpoint)
+  long resumed_at_step = 0; // a run resumed from a checkpoint: the checkpoint's step
   TaskState state = TaskState::pending;
   pid_t pid = -1;
   std::chrono::steady_clock::time_point start;
@@ -45,6 +46,9 @@ bool complete_trace(const std::filesystem::path& trace);
 // is complete and written from `config`, resumed (--resume appended) when its checkpoint was written from it
 // (the dose itself checks the checkpoint against the bed's content).
 void reuse_or_resume(Task& dose, const std::string& config, bool allowed);
+// The step a dose checkpoint was written at (its partial trace's `steps`); 0 if it cannot be read (the run
+// itself then says why when it resumes).
+long checkpoint_step(const std::filesystem::path& checkpoint);
 
 // What a command that runs tasks (calibrate, study) settles from its options before anything runs.
 struct JobSettings {

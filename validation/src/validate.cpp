@@ -82,6 +82,8 @@ Task run_task(const RunEntry& e, int bed, const std::vector<Task>& tasks, const 
     t.argv.push_back(set);
   }
   reuse_or_resume(t, configuration_text(e.config, o.sets), s.reuse && tasks[bed].state == TaskState::reused);
+  if (t.resumed_at_step > 0)
+    t.cost = e.estimated_particles * std::max(0.0, e.estimated_steps - static_cast<double>(t.resumed_at_step));
   return t;
 }
 
@@ -104,19 +106,36 @@ std::vector<Task> plan_tasks(const Suite& suite, const std::vector<RunEntry>& ru
   return tasks;
 }
 
+// Particle-steps per second per thread that the plan's time estimate assumes: thesis-scale dosing runs at
+// 2 threads on the development machine (validation/report/README.md, wall times of runs 1 and 8), scaled by
+// the SIMD pair loop's measured gain (bench/RESULTS.md, "quiet A/B before merging"). Rough: a bed, a
+// loaded machine or another CPU differs.
+constexpr double planning_rate_per_thread = 6.0e6;
+
 void print_plan(const Suite& suite, const std::vector<RunEntry>& runs, const std::vector<Task>& tasks,
                 const ValidateOptions& o, const Settings& s) {
-  double total_cost = 0;
+  double all_cost = 0, remaining = 0;
   for (const RunEntry& e : runs)
-    total_cost += e.estimated_cost();
+    all_cost += e.estimated_cost();
+  int reused = 0, resumed = 0;
+  for (const Task& t : tasks) {
+    if (t.is_bed) continue;
+    reused += t.state == TaskState::reused;
+    resumed += t.resumed_at_step > 0;
+    if (t.state != TaskState::reused) remaining += t.cost;
+  }
   std::printf("dosator validate: suite %s (%s), %zu run(s), %d job(s) x %d thread(s), work folder %s\n",
               suite.name.c_str(), suite.file.c_str(), runs.size(), o.jobs, s.threads, s.work.c_str());
-  // Rough: a round rate per thread between the single-threaded rates of the ci runs (validation/README.md).
-  const double rate = 4.5e6 * s.threads * std::min<double>(o.jobs, static_cast<double>(runs.size()));
-  std::printf("  estimated %.3g particle-steps (about %.1f min at 4.5 M particle-steps/s per thread)\n",
-              total_cost, total_cost / rate / 60);
-  for (const Task& t : tasks)
+  const double rate =
+      planning_rate_per_thread * s.threads * std::min<double>(o.jobs, static_cast<double>(runs.size()));
+  std::printf("  estimated %.3g particle-steps to compute of %.3g in all (%d run(s) done, %d resumed), about "
+              "%.1f min at %.2g particle-steps/s per thread\n",
+              remaining, all_cost, reused, resumed, remaining / rate / 60, planning_rate_per_thread);
+  for (const Task& t : tasks) {
     if (t.state == TaskState::reused) std::printf("  reusing %s\n", t.output.c_str());
+    if (t.resumed_at_step > 0)
+      std::printf("  resuming %s at step %ld\n", t.output.c_str(), t.resumed_at_step);
+  }
 }
 
 void print_commands(const std::vector<Task>& tasks) {
