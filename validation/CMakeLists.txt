@@ -28,6 +28,16 @@ endif()
 # The regression gate (label validation): the 12 Luding runs of the ci suite against the committed
 # references, two jobs. Registered only once references exist (the lead generates them on a quiet machine
 # with `dosator validate --suite ci --update-reference --jobs 2`); until then the label is empty.
+# The Hertz gate: runs 1, 8 and 12 of the ci-hertz suite (the runs the Hertz calibration is chosen on, one per
+# bed height of 5, 10 and 12.5 mm) against reference/ci-hertz/; the other nine have references too
+# (`dosator validate --suite ci-hertz` gates all twelve), but all twelve would double the gate's time.
+file(GLOB DOSATOR_CI_HERTZ_REFERENCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/ci-hertz/*.h5)
+if(DOSATOR_CI_HERTZ_REFERENCES)
+  add_test(NAME validation.ci_hertz
+           COMMAND dosator validate --suite ci-hertz --runs 1,8,12 --jobs 2 --threads 1 --work
+                   ${CMAKE_CURRENT_BINARY_DIR}/ci-hertz)
+  set_tests_properties(validation.ci_hertz PROPERTIES LABELS validation TIMEOUT 1800 PROCESSORS 2)
+endif()
 file(GLOB DOSATOR_CI_REFERENCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/ci/*.h5)
 if(DOSATOR_CI_REFERENCES)
   add_test(NAME validation.ci

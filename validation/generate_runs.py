@@ -18,10 +18,15 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 # Thesis Table 3 (Luding) and Table 2 (Hertz), with the settling velocities of the calibration (3.2.3).
+# Hertz bond_number: Table 2's 400 gives this engine a 900 kg/m^3 bed against the thesis' 807.6; 6656.49 is
+# this project's calibration on the bulk density at the thesis' v_set = 0.6 m/s (803.5 kg/m^3, -0.5 %;
+# validation/calibration/README.md, "This project's Table 2"; issue 16), provisional until the dosed masses of
+# runs 1, 8 and 12 have been computed with it.
+HERTZ_BOND_NUMBER = 6656.49
 LUDING = [("k1", 100.0), ("k2max", 800.0), ("kc", 33.0), ("phi_f", 0.05), ("f0", -1e-5),
           ("restitution", 0.8), ("mu_s", 0.8), ("mu_d", 0.3), ("f_k", 0.8), ("f_gamma", 0.2)]
 HERTZ = [("youngs_modulus", 25e6), ("poisson_ratio", 0.3), ("restitution", 0.45), ("friction", 0.5),
-         ("bond_number", 400.0)]
+         ("bond_number", HERTZ_BOND_NUMBER)]
 MODELS = {
     "luding": {"table": LUDING, "v_set": 0.8, "thesis_bulk_density": 819.1, "title": "Luding model (Table 3)"},
     "hertz": {"table": HERTZ, "v_set": 0.6, "thesis_bulk_density": 807.6, "title": "Hertz model (Table 2)"},
@@ -118,6 +123,8 @@ def material_block(model, scale):
     for key, v in MODELS[model]["table"]:
         if model == "luding" and key == "f0" and k != 1:
             lines.append("f0 = %s   # N: Table 3's -1e-5 N x %d (psd_scale^3: same pull-off / weight)" % (fmt(v * k), k))
+        elif model == "hertz" and key == "bond_number":
+            lines.append("bond_number = %s   # Table 2: 400; calibrated on the bulk density (validation/calibration/README.md)" % fmt(v))
         else:
             lines.append("%s = %s" % (key, fmt(v)))
     return "\n".join(lines) + "\n"
