@@ -20,12 +20,6 @@ bool same_bits(double a, double b) {
   return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
 
-const std::vector<double>* find_column(const Trace& t, const std::string& name) {
-  for (std::size_t k = 0; k < t.names.size(); ++k)
-    if (t.names[k] == name) return &t.columns[k];
-  return nullptr;
-}
-
 // Sample i of both traces into d: the largest differences and the first sample outside the tolerance.
 void compare_sample(DatasetDiff& d, std::size_t i, double x, double y, const std::vector<double>* time,
                     const Tolerance& tol) {
@@ -94,6 +88,12 @@ std::string describe_dataset(const DatasetDiff& d) {
 }
 
 } // namespace
+
+const std::vector<double>* find_column(const Trace& t, const std::string& name) {
+  for (std::size_t k = 0; k < t.names.size(); ++k)
+    if (t.names[k] == name) return &t.columns[k];
+  return nullptr;
+}
 
 bool TraceComparison::passes() const {
   return std::all_of(datasets.begin(), datasets.end(), [](const DatasetDiff& d) { return d.passes(); });

@@ -34,6 +34,9 @@ struct TraceComparison {
   std::string describe(const std::string& label, bool verbose = false) const;
 };
 
+// The column `name` of `t`, or nullptr when the trace has none (also used by trace_compare.cpp).
+const std::vector<double>* find_column(const Trace& t, const std::string& name);
+
 TraceComparison compare_traces(const Trace& reference, const Trace& fresh, const Tolerance& tolerance);
 
 } // namespace dosator::validation
