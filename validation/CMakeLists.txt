@@ -56,3 +56,9 @@ add_test(NAME validation.study_small
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/study_small.sh $<TARGET_FILE:dosator>
                  ${CMAKE_CURRENT_BINARY_DIR}/study-small)
 set_tests_properties(validation.study_small PROPERTIES LABELS validation TIMEOUT 600 PROCESSORS 2)
+
+# `dosator compare` on two committed ci references (seconds; validation/README.md "Comparing two traces").
+add_test(NAME validation.compare_ci_references
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/compare_ci_references.sh $<TARGET_FILE:dosator>
+                 ${CMAKE_CURRENT_BINARY_DIR}/compare-ci)
+set_tests_properties(validation.compare_ci_references PROPERTIES LABELS unit TIMEOUT 120)

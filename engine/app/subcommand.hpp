@@ -29,6 +29,7 @@ Subcommand add_validate(CLI::App& app);
 Subcommand add_calibrate(CLI::App& app);
 Subcommand add_study(CLI::App& app);
 Subcommand add_seal(CLI::App& app);
+Subcommand add_compare(CLI::App& app);
 #ifdef DOSATOR_HAVE_VERIFY
 Subcommand add_verify(CLI::App& app);
 #endif
@@ -36,6 +37,7 @@ Subcommand add_verify(CLI::App& app);
 inline const std::array subcommands = {
     &add_contact,         &add_bed,  &add_dose,     &add_export,    &add_plot,  &add_import_liggghts,
     &add_export_liggghts, &add_step, &add_validate, &add_calibrate, &add_study, &add_seal,
+    &add_compare,
 #ifdef DOSATOR_HAVE_VERIFY
     &add_verify,
 #endif
