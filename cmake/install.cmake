@@ -22,9 +22,10 @@ install(TARGETS ${DOSATOR_EXPORTED_TARGETS} EXPORT dosator-targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS dosator RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# `dosator plot` finds its script beside an installed program (engine/app/plot.cpp).
-install(FILES ${PROJECT_SOURCE_DIR}/engine/scripts/plot_trace.py ${PROJECT_SOURCE_DIR}/engine/scripts/plot_effects.py
-        ${PROJECT_SOURCE_DIR}/engine/scripts/plot_study.py DESTINATION ${CMAKE_INSTALL_DATADIR}/dosator/scripts)
+# `dosator plot` (and calibrate, study, compare) find their scripts beside an installed program
+# (engine/app/scripts.cpp): every script of engine/scripts/, so that a new one cannot be forgotten here.
+file(GLOB DOSATOR_SCRIPTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/scripts/*.py)
+install(FILES ${DOSATOR_SCRIPTS} DESTINATION ${CMAKE_INSTALL_DATADIR}/dosator/scripts)
 foreach(dir engine analytic verification validation)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/include/dosator)
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/include/dosator DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
