@@ -5,7 +5,8 @@ packages=(build-essential cmake pkg-config
           libeigen3-dev libgsl-dev libsundials-dev libgtest-dev libbenchmark-dev libhdf5-dev
           libtomlplusplus-dev libcli11-dev libxxhash-dev
           python3-numpy python3-h5py python3-matplotlib
-          cppcheck clang-tidy ccache)
+          cppcheck clang-tidy ccache
+          liggghts)   # the peer label: LIGGGHTS 3.8.0 (and Open MPI) runs our decks (docs/liggghts.md)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
