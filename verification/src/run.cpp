@@ -56,7 +56,7 @@ bool CaseResult::pass() const {
   return std::all_of(quantities.begin(), quantities.end(), [](const QuantityResult& q) { return q.pass(); });
 }
 
-CaseResult run_case(const Case& k, const std::filesystem::path* trace_dir) {
+CaseResult run_case(const Case& k, const std::filesystem::path* trace_dir, const CaseRunner& runner) {
   const auto t0 = std::chrono::steady_clock::now();
   CaseResult out{k.id, k.group, k.title, {}, 0.0};
   const analytic::Trace ref = analytic::solve_contact(k.c);
@@ -67,7 +67,7 @@ CaseResult run_case(const Case& k, const std::filesystem::path* trace_dir) {
     const long f = 1L << level;
     c.dt = k.c.dt / static_cast<double>(f);
     c.output_every = 1;
-    const std::vector<ContactTraceRow> rows = run_contact_case(c, k.force_dt).rows;
+    const std::vector<ContactTraceRow> rows = runner ? runner(c, k.force_dt) : run_contact_case(c, k.force_dt).rows;
     const Run run{c, rows, k.c.output_every * f, ref};
     for (std::size_t q = 0; q < k.quantities.size(); ++q)
       values[q][level] = k.quantities[q].engine(run);

@@ -114,9 +114,12 @@ struct CaseResult {
 };
 
 std::vector<Case> all_cases();
-// Runs one case at dt0, dt0/2, dt0/4 against its reference. When `trace_dir` is set and the case has a
-// plot kind, the finest engine trace and the reference are written there as CSV.
-CaseResult run_case(const Case& k, const std::filesystem::path* trace_dir = nullptr);
+// What produces a case's every-step rows at one dt: by default our engine (run_contact_case); another
+// engine (LIGGGHTS, verification/src/liggghts_verify.cpp) is judged by the same quantities and tolerances.
+using CaseRunner = std::function<std::vector<ContactTraceRow>(const ContactCase&, bool force_dt)>;
+// Runs one case at dt0 ... dt0/2^(levels-1) against its reference. When `trace_dir` is set and the case has
+// a plot kind, the finest trace and the reference are written there as CSV. An empty `runner` is the engine.
+CaseResult run_case(const Case& k, const std::filesystem::path* trace_dir = nullptr, const CaseRunner& runner = {});
 // Luding sustained sliding, liggghts vs hold, at dt, dt/2, dt/4.
 std::vector<SlidingStudy> sliding_dt_study();
 
