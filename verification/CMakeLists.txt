@@ -2,7 +2,11 @@
 add_library(dosator_verification STATIC
   src/cases.cpp
   src/run.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/liggghts_deck.cpp
+  src/liggghts_dump.cpp
+  src/liggghts_verify.cpp
+  src/liggghts_report.cpp)
 target_include_directories(dosator_verification PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                            $<INSTALL_INTERFACE:include>)
 target_link_libraries(dosator_verification PUBLIC dosator_engine dosator_analytic PRIVATE dosator_warnings)
@@ -23,3 +27,17 @@ gtest_discover_tests(verification_tests TEST_PREFIX "verification." PROPERTIES L
 # CPU has): both paths of the engine stay under the gate.
 gtest_discover_tests(verification_tests TEST_PREFIX "verification.scalar." PROPERTIES LABELS verification
                      ENVIRONMENT DOSATOR_SIMD=off DISCOVERY_TIMEOUT 60)
+
+# LIGGGHTS under the same gate (issue 19, item 4): the deck writer and dump reader (unit), and three cases run
+# in LIGGGHTS-PUBLIC whose verdicts must be those of the committed report/liggghts/cases.csv (peer; needs the
+# Debian package liggghts).
+add_executable(liggghts_unit_tests tests/test_liggghts_deck.cpp tests/test_liggghts_dump.cpp
+               tests/test_liggghts_verify.cpp)
+target_link_libraries(liggghts_unit_tests PRIVATE dosator_verification GTest::gtest_main dosator_warnings)
+gtest_discover_tests(liggghts_unit_tests TEST_PREFIX "verification.liggghts." PROPERTIES LABELS unit
+                     DISCOVERY_TIMEOUT 60)
+add_executable(liggghts_peer_tests tests/test_liggghts_peer.cpp)
+target_link_libraries(liggghts_peer_tests PRIVATE dosator_verification GTest::gtest_main dosator_warnings)
+target_compile_definitions(liggghts_peer_tests PRIVATE
+  DOSATOR_LIGGGHTS_REPORT_CSV="${CMAKE_CURRENT_SOURCE_DIR}/report/liggghts/cases.csv")
+gtest_discover_tests(liggghts_peer_tests TEST_PREFIX "peer." PROPERTIES LABELS peer DISCOVERY_TIMEOUT 60)
