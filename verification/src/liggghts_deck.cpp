@@ -65,6 +65,8 @@ double box_half_width(const ContactCase& c) {
 void write_setup(std::ostream& o, const ContactCase& c) {
   o << "units si\natom_style granular\natom_modify map array\nboundary f f f\nnewton off\n"
     << "communicate single vel yes\n"
+    // LIGGGHTS refuses E > 1e9 Pa in SI units unless told (a guard, no physics): Chung & Ooi's materials
+    << "hard_particles yes\n"
     << "neighbor " << num(0.5 * std::min(c.radius, c.partner_radius)) << " bin\nneigh_modify delay 0\n";
 }
 
