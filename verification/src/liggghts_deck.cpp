@@ -91,6 +91,11 @@ LiggghtsExpressibility liggghts_expressibility(const ContactCase& c) {
             "Luding slip_variant = hold (thesis outlook 3.1.4): LIGGGHTS' tan_luding always resets the "
             "spring to mu_d F_C / k_t and lets it regrow (our `liggghts` variant), the saw-tooth between "
             "mu_d and mu_s F_C in sustained sliding"};
+  const double e = c.model == ContactModelKind::hertz ? c.hertz.restitution : c.luding.restitution;
+  if (e <= 0.05)
+    return {false, "restitution " + num(e) +
+                       ": LIGGGHTS-PUBLIC requires 0.05 < coefficientRestitution <= 1 "
+                       "(global_properties.cpp)"};
   if (c.model == ContactModelKind::luding && (c.luding.mu_s <= 0 || c.luding.mu_d <= 0))
     return {false, "Luding with mu_s = 0 or mu_d = 0: LIGGGHTS takes mu_d as FluidViscosity = mu_d/mu_s and "
                    "requires it > 0"};

@@ -118,6 +118,13 @@ void explain(LiggghtsCaseOutcome& o, const Case& guarded, const LiggghtsRunOptio
     return;
   }
   o.explanation = "not explained yet: failing " + failing_list(o.result);
+  if (c.model == ContactModelKind::hertz && (c.vx != 0 || c.omega_y != 0))
+    o.explanation +=
+        ". The errors plateau (order ~0) rather than converge: a difference in the tangential law or its "
+        "kinematics, not in the integration. Unconfirmed candidate: the lever arm of the tangential force "
+        "and "
+        "of the contact-point velocity (ours: the radius, docs/conventions.md; LIGGGHTS: the distance to the "
+        "contact point), a relative difference of order delta/R";
 }
 } // namespace
 

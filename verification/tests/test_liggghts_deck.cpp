@@ -167,6 +167,9 @@ TEST(LiggghtsDeck, WhatLiggghtsCannotExpressIsRefusedWithItsReason) {
   EXPECT_THROW(dv::liggghts_deck(h, {"/tmp/x.data", "/tmp/x.dump", {}}), std::invalid_argument);
   h.hertz.bond_number = 0;
   EXPECT_TRUE(dv::liggghts_expressibility(h).expressible);
+  h.hertz.restitution = 0.05; // LIGGGHTS' range check: 0.05 < e <= 1 (Chung & Ooi test 3 has e = 0.05)
+  EXPECT_FALSE(dv::liggghts_expressibility(h).expressible);
+  EXPECT_NE(dv::liggghts_expressibility(h).reason.find("0.05 < coefficientRestitution"), std::string::npos);
   ContactCase l = luding_case();
   l.luding.slip_variant = dosator::SlipVariant::hold;
   EXPECT_FALSE(dv::liggghts_expressibility(l).expressible);
