@@ -27,8 +27,10 @@ namespace lane {
 inline double select(bool m, double a, double b) {
   return m ? a : b;
 }
+// Componentwise on values: `m ? a : b` chooses between two objects' addresses, which made GCC keep both
+// candidates in memory in the fused loop (stores and reloads of the spring, store-forwarding stalls).
 inline Vec3 select(bool m, const Vec3& a, const Vec3& b) {
-  return m ? a : b;
+  return {m ? a.x : b.x, m ? a.y : b.y, m ? a.z : b.z};
 }
 inline double min(double a, double b) {
   return (b < a) ? b : a;
