@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <utility>
 
 // The kernels' templates are always inlined into the loop that calls them: passing lanes by value to an
 // out-of-line function goes through memory (and GCC declines to inline the larger ones by itself).
@@ -89,12 +90,16 @@ struct Lanes {
 
   V v{};
 
-  Lanes() = default;
-  // Broadcast. Not written as V{} + s: 0.0 + (-0.0) is +0.0, and the bits of s must be kept.
-  Lanes(double s) { // NOLINT(google-explicit-constructor): kernels mix constants and lanes freely
-    for (int w = 0; w < width; ++w)
-      v[w] = s;
+  template <int... w>
+  static V broadcast(double s, std::integer_sequence<int, w...> /*lanes*/) {
+    return V{((void)w, s)...};
   }
+
+  Lanes() = default;
+  // Broadcast. Not written as V{} + s: 0.0 + (-0.0) is +0.0, and the bits of s must be kept. An
+  // initialiser of W copies, not a loop of lane stores: GCC compiles the loop into W masked broadcasts.
+  Lanes(double s) // NOLINT(google-explicit-constructor): kernels mix constants and lanes freely
+      : v(broadcast(s, std::make_integer_sequence<int, width>{})) {}
   explicit Lanes(V x) : v(x) {}
   double operator[](int w) const { return v[w]; }
 
