@@ -24,6 +24,8 @@ Subcommand add_export(CLI::App& app);
 Subcommand add_plot(CLI::App& app);
 Subcommand add_import_liggghts(CLI::App& app);
 Subcommand add_export_liggghts(CLI::App& app);
+Subcommand add_export_liggghts_run(CLI::App& app);
+Subcommand add_import_liggghts_trace(CLI::App& app);
 Subcommand add_step(CLI::App& app);
 Subcommand add_validate(CLI::App& app);
 Subcommand add_calibrate(CLI::App& app);
@@ -36,6 +38,7 @@ Subcommand add_verify(CLI::App& app);
 inline const std::array subcommands = {
     &add_contact,         &add_bed,  &add_dose,     &add_export,    &add_plot,  &add_import_liggghts,
     &add_export_liggghts, &add_step, &add_validate, &add_calibrate, &add_study, &add_seal,
+    &add_export_liggghts_run, &add_import_liggghts_trace,
 #ifdef DOSATOR_HAVE_VERIFY
     &add_verify,
 #endif
