@@ -5,3 +5,4 @@ target_link_libraries(engine_tests PRIVATE dosator_engine dosator_warnings GTest
 gtest_discover_tests(engine_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(faults)
+add_subdirectory(peer)
