@@ -85,6 +85,13 @@ LiggghtsMaterials luding_materials(const MaterialSet& m) {
   out.options = "limitForce off";
   out.notes.push_back("Luding: limitForce off (LIGGGHTS' default clamps tensile forces when kc = f0 = 0; "
                       "dosator never clamps)");
+  // Read from LIGGGHTS-PUBLIC's normal_model_luding.h and tangential_model_luding.h (3.8).
+  out.notes.push_back(
+      "Luding cohesive branch: LIGGGHTS resets delta_max := (k2 + kc)/(k2 - k1) delta with the old "
+      "k2 (NOTES item 3); dosator takes the self-consistent root (luding.hpp)");
+  out.notes.push_back(
+      "tan_luding adds v_t dt to the spring, then projects it into the tangent plane without "
+      "restoring its length; dosator turns it into the plane keeping its length (tangential.hpp)");
   return out;
 }
 
@@ -124,8 +131,9 @@ void hertz_cohesion(const MaterialSet& m, const std::array<const HertzParameters
     const double bond = is_wall ? w.bond_number : m.particles.hertz.bond_number;
     const double value =
         sjkr_energy_density(bond, pair.youngs_eff, is_wall ? mean_radius : 0.5 * mean_radius, density);
-    k.values[static_cast<std::size_t>(wall - 1)] = value;
-    k.values[static_cast<std::size_t>(3 * (wall - 1))] = value;
+    const auto index = static_cast<std::size_t>(wall - 1);
+    k.values[index] = value;     // (1, wall)
+    k.values[3 * index] = value; // (wall, 1)
   }
   out.properties.push_back(k);
   out.model += " cohesion sjkr";
@@ -160,7 +168,8 @@ LiggghtsMaterials hertz_materials(const MaterialSet& m, HertzCohesion cohesion, 
 } // namespace
 
 double LiggghtsProperty::pair(int i, int j) const {
-  return values.at(static_cast<std::size_t>(types * (i - 1) + (j - 1)));
+  return values.at(static_cast<std::size_t>(types) * static_cast<std::size_t>(i - 1) +
+                   static_cast<std::size_t>(j - 1));
 }
 
 LiggghtsMaterials liggghts_materials(const MaterialSet& m, HertzCohesion cohesion, double mean_radius,
@@ -173,10 +182,12 @@ std::string property_lines(const LiggghtsMaterials& m) {
   std::string s;
   int k = 0;
   for (const LiggghtsProperty& p : m.properties) {
-    s += "fix m" + std::to_string(++k) + " all property/global " + p.name + " " + p.style;
-    if (p.style == "peratomtypepair") s += " " + std::to_string(types);
+    // Appended piece by piece (GCC 12 warns falsely, -Wrestrict, on "literal" + std::string temporaries).
+    s.append("fix m").append(std::to_string(++k)).append(" all property/global ").append(p.name);
+    s.append(" ").append(p.style);
+    if (p.style == "peratomtypepair") s.append(" ").append(std::to_string(types));
     for (double v : p.values)
-      s += " " + g17(v);
+      s.append(" ").append(g17(v));
     s += "\n";
   }
   return s;

@@ -99,13 +99,14 @@ Output read_output(const std::filesystem::path& path) {
   Output out;
   int line = 0;
   const std::string head = "# dosator-liggghts-output 1 columns:";
+  const char* const head_text = "# dosator-liggghts-output 1 columns: NAMES";
   for (std::string s; std::getline(in, s);) {
     const std::string where = file + ":" + std::to_string(++line);
     if (out.steps >= 0) throw InputError(where + ": text after the end line");
-    std::istringstream words(s.rfind("#", 0) == 0 ? std::string() : s);
+    std::istringstream words(s.rfind('#', 0) == 0 ? std::string() : s);
     if (line == 1) {
       if (s.rfind(head, 0) != 0)
-        throw InputError(where + ": not the output of an exported deck (expected '" + head + "')");
+        throw InputError(where + ": not the output of an exported deck (expected '" + head_text + "')");
       std::istringstream n(s.substr(head.size()));
       for (std::string w; n >> w;)
         out.names.push_back(w);
