@@ -100,7 +100,9 @@ std::string setup_lines(const RunParts& p) {
   return s;
 }
 
-// The measurements of the trace (dose.cpp's rows): centres strictly inside the analytic chamber.
+// The measurements of the trace (dose.cpp's rows): centres strictly inside the analytic chamber. The output
+// also carries the mesh velocity v_vz (tube_velocity, not a trace row): a check that LIGGGHTS reads the
+// formula as Eq. 26.
 std::string measurement_lines(const RunParts& p) {
   const double ri = 0.5 * p.tube.inner_diameter;
   const std::string ax = g17(p.tube.axis_x), ay = g17(p.tube.axis_y);
@@ -124,9 +126,9 @@ std::string measurement_lines(const RunParts& p) {
 
 const char* const row_columns =
     "t z mass particles_in_chamber piston_force inner_wall_force_z outer_wall_force_z "
-    "rim_force_z tube_force_x tube_force_y kinetic_energy";
+    "rim_force_z tube_force_x tube_force_y kinetic_energy tube_velocity";
 const char* const row_values = "${t} ${z} ${mass} ${n_chamber} ${piston_z} ${inner_wall_z} ${outer_wall_z} "
-                               "${rim_z} ${tube_x} ${tube_y} ${ekin}";
+                               "${rim_z} ${tube_x} ${tube_y} ${ekin} ${vz}";
 
 std::string run_lines(const RunParts& p) {
   const std::string every = std::to_string(p.c.output_every), row = row_values;

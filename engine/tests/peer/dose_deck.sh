@@ -50,6 +50,17 @@ awk -F, 'NR == 1 { for (k = 1; k <= NF; ++k) c[$k] = k } END {
   if (!($c["mass"] > 0 && $c["particles_in_chamber"] >= 1 && $c["rim_force_z"] != 0)) exit 1 }' trace.csv \
   || fail "the tube did not reach the bed: $(tail -1 trace.csv)"
 
+# LIGGGHTS evaluates the deck's formulas as Eq. 26-27 (process/motion.hpp): the printed z and mesh velocity
+# against the closed forms with run.info's constants (its output has 15 digits: 1e-12 of the scale).
+awk -v info=deck/run.info 'BEGIN { while ((getline l < info) > 0) { split(l, w, " "); c[w[1]] = w[2] } }
+  NR == 1 { for (k = 5; k <= NF; ++k) col[$k] = k - 4; next } /^#/ { next }
+  { t = $col["t"]; a = c["omega"] * t + c["theta"]
+    z = c["gap"] - c["v_hat"] / c["omega"] * (cos(a) - 1); v = c["v_hat"] * sin(a)
+    if (t == 0) z = c["z0"]
+    if ((z - $col["z"]) ^ 2 > (1e-12 * c["z0"]) ^ 2 || (v - $col["tube_velocity"]) ^ 2 > (1e-12 * c["v_hat"]) ^ 2) {
+      print "t = " t ": z " $col["z"] " against " z ", v " $col["tube_velocity"] " against " v; bad = 1 } }
+  END { exit bad }' deck/dose.txt || fail "LIGGGHTS' motion is not Eq. 26-27"
+
 # A run that stopped early (no end line) is refused naming the file and line.
 cp -r deck cut && sed -i '$d' cut/dose.txt
 "$program" import-liggghts-trace cut --out cut.h5 > cut.out 2>&1
