@@ -52,7 +52,7 @@ Subcommand add_export_liggghts_run(CLI::App& app) {
   cmd->add_option("--bed", a->bed, "bed file written by `dosator bed`")->required();
   cmd->add_option("--out", a->out, "folder for the deck (made if missing)")->required();
   cmd->add_option("--set", a->sets, "override a key (repeatable)");
-  cmd->add_option("--processes", a->processes, "MPI processes of run.sh")->check(CLI::PositiveNumber);
+  cmd->add_option("--processes", a->processes, "MPI processes of run.sh (default 1)");
   cmd->add_option("--hertz-cohesion", a->hertz_cohesion,
                   "Hertz with bond_number > 0: sjkr (SJKR matched at the resting overlap) or none")
       ->check(CLI::IsMember({"sjkr", "none"}));
