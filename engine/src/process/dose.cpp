@@ -107,35 +107,6 @@ BedFile read_bed(const std::filesystem::path& path, const DoseConfig& c) {
   return bed;
 }
 
-// The tube's path (Eq. 26-30). z0 = h + 1 mm unless given.
-MotionProfile dose_motion(const DoseConfig& c, double bed_height) {
-  const double z0 = c.start_height > 0 ? c.start_height : bed_height + 1e-3;
-  try {
-    return c.profile == MotionKind::sinusoidal ? sinusoidal_motion(c.machine_speed, z0, c.gap, c.mean_speed)
-                                               : constant_speed_motion(c.constant_speed, z0, c.gap);
-  } catch (const InputError& e) {
-    // The motion knows the numbers, not the file: name the run file and the keys that set them.
-    throw InputError(c.source +
-                     ": [process] gap = z_e, start_height = z0 (default: bed height + 1 mm): " + e.what());
-  }
-}
-
-// The tube on the vertical axis through the centre of the bed's box, which it must fit.
-TubeGeometry place_tube(const DoseConfig& c, const BedFile& bed) {
-  TubeGeometry g = c.tube;
-  g.axis_x = 0.5 * bed.box_x;
-  g.axis_y = 0.5 * bed.box_y;
-  // At the bottom the tube's top must stay above the bed surface (particles must not fall onto its open top).
-  if (g.length == 0) g.length = std::max(g.chamber_length + 1e-3, bed.bed_height - c.gap + 2e-3);
-  validate(g, c.source + ": [tube]");
-  const double outer = 0.5 * g.inner_diameter + g.wall_thickness;
-  if (2.0 * outer >= std::min(bed.box_x, bed.box_y))
-    throw InputError(c.source + ": [tube] inner_diameter + 2 wall_thickness = " +
-                     std::to_string(2e3 * outer) + " mm does not fit the bed's periodic box (" +
-                     std::to_string(bed.box_x * 1e3) + " x " + std::to_string(bed.box_y * 1e3) + " mm)");
-  return g;
-}
-
 // The bed's box and floor (materials 0 particles, 1 floor) with the tube (material 2) as wall 1.
 Simulation dose_simulation(const DoseConfig& c, const BedFile& bed, const TubeGeometry& g,
                            const MotionProfile& motion) {
@@ -406,6 +377,35 @@ DoseOutcome DoseRun::run() {
 }
 
 } // namespace
+
+// The tube's path (Eq. 26-30). z0 = h + 1 mm unless given.
+MotionProfile dose_motion(const DoseConfig& c, double bed_height) {
+  const double z0 = c.start_height > 0 ? c.start_height : bed_height + 1e-3;
+  try {
+    return c.profile == MotionKind::sinusoidal ? sinusoidal_motion(c.machine_speed, z0, c.gap, c.mean_speed)
+                                               : constant_speed_motion(c.constant_speed, z0, c.gap);
+  } catch (const InputError& e) {
+    // The motion knows the numbers, not the file: name the run file and the keys that set them.
+    throw InputError(c.source +
+                     ": [process] gap = z_e, start_height = z0 (default: bed height + 1 mm): " + e.what());
+  }
+}
+
+// The tube on the vertical axis through the centre of the bed's box, which it must fit.
+TubeGeometry place_tube(const DoseConfig& c, const BedFile& bed) {
+  TubeGeometry g = c.tube;
+  g.axis_x = 0.5 * bed.box_x;
+  g.axis_y = 0.5 * bed.box_y;
+  // At the bottom the tube's top must stay above the bed surface (particles must not fall onto its open top).
+  if (g.length == 0) g.length = std::max(g.chamber_length + 1e-3, bed.bed_height - c.gap + 2e-3);
+  validate(g, c.source + ": [tube]");
+  const double outer = 0.5 * g.inner_diameter + g.wall_thickness;
+  if (2.0 * outer >= std::min(bed.box_x, bed.box_y))
+    throw InputError(c.source + ": [tube] inner_diameter + 2 wall_thickness = " +
+                     std::to_string(2e3 * outer) + " mm does not fit the bed's periodic box (" +
+                     std::to_string(bed.box_x * 1e3) + " x " + std::to_string(bed.box_y * 1e3) + " mm)");
+  return g;
+}
 
 DoseOutcome run_dose(const DoseConfig& c, const std::filesystem::path& bed_path,
                      const std::filesystem::path& out, const DoseOptions& options) {

@@ -6,6 +6,7 @@
 #include "dosator/io/digest.hpp"
 #include "dosator/io/liggghts_io.hpp"
 #include "dosator/process/bed_file.hpp"
+#include "dosator/process/dose.hpp"
 #include "dosator/process/liggghts_bed.hpp"
 #include "dosator/version.hpp"
 
@@ -22,33 +23,6 @@ std::string g17(double v) {
   char s[40];
   std::snprintf(s, sizeof s, "%.17g", v);
   return s;
-}
-
-// As dose.cpp's dose_motion: z0 = h + 1 mm unless given (thesis 2.4.2).
-MotionProfile run_motion(const DoseConfig& c, double bed_height) {
-  const double z0 = c.start_height > 0 ? c.start_height : bed_height + 1e-3;
-  try {
-    return c.profile == MotionKind::sinusoidal ? sinusoidal_motion(c.machine_speed, z0, c.gap, c.mean_speed)
-                                               : constant_speed_motion(c.constant_speed, z0, c.gap);
-  } catch (const InputError& e) {
-    throw InputError(c.source +
-                     ": [process] gap = z_e, start_height = z0 (default: bed height + 1 mm): " + e.what());
-  }
-}
-
-// As dose.cpp's place_tube: on the vertical axis through the box centre, long enough, fitting the box.
-TubeGeometry run_tube(const DoseConfig& c, const BedFile& bed) {
-  TubeGeometry g = c.tube;
-  g.axis_x = 0.5 * bed.box_x;
-  g.axis_y = 0.5 * bed.box_y;
-  if (g.length == 0) g.length = std::max(g.chamber_length + 1e-3, bed.bed_height - c.gap + 2e-3);
-  validate(g, c.source + ": [tube]");
-  const double outer = 0.5 * g.inner_diameter + g.wall_thickness;
-  if (2.0 * outer >= std::min(bed.box_x, bed.box_y))
-    throw InputError(c.source + ": [tube] inner_diameter + 2 wall_thickness = " + g17(2e3 * outer) +
-                     " mm does not fit the bed's periodic box (" + g17(bed.box_x * 1e3) + " x " +
-                     g17(bed.box_y * 1e3) + " mm)");
-  return g;
 }
 
 struct RunParts {
@@ -218,7 +192,7 @@ LiggghtsRunExport export_liggghts_run(const DoseConfig& c, const std::filesystem
   if (options.processes < 1)
     throw InputError("--processes " + std::to_string(options.processes) + " is out of range: must be >= 1");
   const BedFile bed = read_bed_file(bed_path);
-  RunParts p{c, bed, run_motion(c, bed.bed_height), run_tube(c, bed), {}, {}, 0, options.processes};
+  RunParts p{c, bed, dose_motion(c, bed.bed_height), place_tube(c, bed), {}, {}, 0, options.processes};
   p.materials = liggghts_materials({c.model, c.material, c.floor_material, c.tube_material, c.source},
                                    options.hertz_cohesion, mean_radius(bed), bed.density);
   p.meshes = tube_meshes(p.tube, p.motion.z0, polygon_sides(options.max_area_error));

@@ -40,6 +40,14 @@ struct DoseConfig {
 
 DoseConfig load_dose_config(const std::filesystem::path& file, const std::vector<std::string>& overrides);
 
+struct BedFile;
+// The tube's path of a run on a bed of this height (Eq. 26-30; z0 = h + 1 mm unless given). InputError
+// naming the run file and its [process] keys for a path the motion refuses.
+MotionProfile dose_motion(const DoseConfig& c, double bed_height);
+// The run's tube on the vertical axis through the centre of the bed's box, long enough for the bed, and
+// checked to fit the box (InputError naming the run file otherwise). Shared by `dose` and the LIGGGHTS deck.
+TubeGeometry place_tube(const DoseConfig& c, const BedFile& bed);
+
 struct DoseProgress {
   double time, end_time, tube_z, mass, rate, eta_seconds;
 };
