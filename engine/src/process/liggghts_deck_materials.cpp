@@ -4,6 +4,7 @@
 #include "dosator/error.hpp"
 
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -112,8 +113,10 @@ void hertz_cohesion(const MaterialSet& m, const std::array<const HertzParameters
   for (std::size_t k = 0; k < t.size() && cohesive == t.size(); ++k)
     if (t[k]->bond_number > 0) cohesive = k;
   if (cohesive == t.size()) return;
+  char text[32]; // the shortest text that reads back as the same double: as the user wrote it
+  const std::to_chars_result written = std::to_chars(text, text + sizeof text, t[cohesive]->bond_number);
   const std::string key =
-      m.source + ": " + table_prefix[cohesive] + "hertz.bond_number = " + g17(t[cohesive]->bond_number);
+      m.source + ": " + table_prefix[cohesive] + "hertz.bond_number = " + std::string(text, written.ptr);
   if (cohesion == HertzCohesion::refuse)
     throw InputError(key +
                      ": the Hertz law's constant Bond-number cohesion (Eq. 15) has no LIGGGHTS counterpart; "

@@ -74,7 +74,8 @@ hertz=$root/validation/runs/ci-hertz/run01_hertz.toml
 "$program" export-liggghts-run "$hertz" --bed bed.h5 --out hertz > hertz.out 2>&1
 rc=$?
 [[ $rc -eq 2 ]] || fail "Hertz with cohesion: exit $rc, expected 2"
-grep -q "hertz.bond_number = 400" hertz.out || fail "the refusal does not name the key: $(cat hertz.out)"
+bond=$(sed -n 's/^bond_number = \([0-9.e+-]*\).*/\1/p' "$hertz" | head -1) # as the run file writes it
+grep -qF "hertz.bond_number = $bond:" hertz.out || fail "the refusal does not name the key and value ($bond): $(cat hertz.out)"
 "$program" export-liggghts-run "$hertz" --bed bed.h5 --out hertz --hertz-cohesion sjkr --quiet 2> /dev/null \
   || fail "--hertz-cohesion sjkr refused"
 grep -q "cohesion sjkr" hertz/in.dose || fail "the sjkr deck has no SJKR model"
