@@ -50,6 +50,7 @@ int run_step(const StepArguments& a) {
   std::printf("step: %zu particles, model %s, dt %.6g s, %ld steps, %d threads, neighbour skin %.6g m\n",
               r.particles, model.c_str(), a.dt, a.steps, r.threads, r.skin);
   std::printf("pair loop: %s\n", r.pair_loop.c_str());
+  std::printf("parallel: %s\n", r.parallel.c_str());
   std::printf("contacts before: %zu particle-particle, %zu particle-wall\n", r.before.particle_particle,
               r.before.particle_wall);
   std::printf("contacts after:  %zu particle-particle, %zu particle-wall\n", r.after.particle_particle,

@@ -92,6 +92,7 @@ void Simulation::prepare() {
 
 void Simulation::rebuild() {
   rebuild_neighbour_list(particles_, box_, settings_.skin, list_, new_to_old_);
+  pair_gather_.current = false;
   std::vector<ContactHistory> scratch;
   for (auto& h : wall_history_) {
     h.resize(particles_.size());
@@ -153,31 +154,115 @@ void Simulation::compute_forces(double spring_dt) {
   Particles& p = particles_;
   const std::size_t n = p.size();
   const double drag = settings_.drag_rate;
+  const bool gather = resolved_schedule() == PairSchedule::gather;
+  if (!gather) // the gather schedule starts from these values in its pass B
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.force[i] = (-drag * p.mass[i]) * p.velocity[i];
-    p.torque[i] = {};
-  }
+    for (std::size_t i = 0; i < n; ++i) {
+      p.force[i] = (-drag * p.mass[i]) * p.velocity[i];
+      p.torque[i] = {};
+    }
+  if (gather && !pair_gather_.current) pair_gather_.build(list_);
   // One branch per law here; the wall loop is a template over it, so its kernel inlines; the pair loop calls
   // the law's evaluator of the chosen instruction set (pair_kernels.hpp), or the fused scalar loop.
   visit_contact_model(settings_.model, [&]<class Model>(LawTag<Model>) {
     const PairTable<Model>& table = std::get<PairTable<Model>>(pair_tables_);
     const PairEvaluator evaluate = pair_kernels_.evaluate[ContactLaws::index_of<Model>];
-    if (evaluate == nullptr)
+    if (gather) {
+      if (evaluate == nullptr)
+        pair_forces_fused_gather<LawOf<Model>>(table.particles, spring_dt);
+      else
+        pair_forces_gather(table.particles.data(), evaluate, spring_dt);
+      pair_gather_.sum_into(p, drag);
+    } else if (evaluate == nullptr) {
       pair_forces_fused<LawOf<Model>>(table.particles, spring_dt);
-    else
+    } else {
       pair_forces(table.particles.data(), evaluate, spring_dt);
+    }
     wall_forces<LawOf<Model>>(table.walls, spring_dt);
   });
 }
+
+PairSchedule Simulation::resolved_schedule() const {
+  if (pair_schedule_ != PairSchedule::automatic) return pair_schedule_;
+  const std::size_t even_slabs = (list_.slab_count() + 1) / 2;
+  const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+  return even_slabs >= 2 * threads ? PairSchedule::slabs : PairSchedule::gather;
+}
+
+ParallelSchedule Simulation::parallel_schedule() const {
+  if (resolved_schedule() == PairSchedule::slabs) return {PairSchedule::slabs, (list_.slab_count() + 1) / 2};
+  const std::size_t blocks =
+      pair_gather_.current ? pair_gather_.block_count() : gather_blocks(list_.row_start).size() - 1;
+  return {PairSchedule::gather, blocks};
+}
+
+namespace {
+
+// Row i of the fused scalar loop: evaluates its entries in list order, adds the contacts' parts on i to fi
+// and ti, and hands each contact's parts on its partner to emit(entry, j, F, r_j n x F_t); a separated entry
+// drops its history and goes to apart(entry). Returns the row's touching count. Shared by the slab and the
+// gather schedules, so both run the same operations.
+template <class Law>
+struct FusedRows {
+  Particles& p;
+  NeighbourList& list;
+  const std::vector<typename Law::Parameters>& table;
+  std::size_t materials;
+  Vec3 half, full;
+  double dt;
+
+  template <class Emit, class Apart>
+  std::size_t row(std::uint32_t i, Vec3& fi, Vec3& ti, Emit&& emit, Apart&& apart) const {
+    const Vec3 xi = p.position[i], vi = p.velocity[i], wi = p.angular_velocity[i];
+    const double ri = p.radius[i], mi = p.mass[i];
+    const std::size_t row_material = p.material[i] * materials;
+    std::size_t touching = 0;
+    for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+      const std::uint32_t j = list.partner[e];
+      const Vec3 d = minimum_image(xi - p.position[j], half, full);
+      const double rj = p.radius[j];
+      const double sum_r = ri + rj;
+      const double dist2 = dot(d, d);
+      ContactHistory& h = list.history[e];
+      if (dist2 >= sum_r * sum_r) {
+        h = ContactHistory{}; // the pair separated: history is dropped
+        apart(e);
+        continue;
+      }
+      ++touching;
+      const PairKinematics k = pair_kinematics(d, std::sqrt(dist2), ri, rj, mi, p.mass[j], vi, wi,
+                                               p.velocity[j], p.angular_velocity[j]);
+      const ContactForce c = Law::evaluate(k, table[row_material + p.material[j]], h, dt);
+      const Vec3 lever = cross(k.normal, c.tangential); // torque_i = -r_i n x F_t, torque_j = -r_j n x F_t
+      fi += c.force;
+      ti -= ri * lever;
+      emit(e, j, c.force, rj * lever);
+    }
+    return touching;
+  }
+};
+
+// Rows first .. last in chunks of about pair_chunk_entries list entries (so that the SIMD path's buffers stay
+// in the first-level cache): f(begin, end) per chunk.
+template <class F>
+void for_each_chunk(const std::vector<std::uint32_t>& row_start, std::uint32_t first, std::uint32_t last,
+                    F&& f) {
+  constexpr std::uint32_t pair_chunk_entries = 256;
+  for (std::uint32_t begin = first, end = first; begin < last; begin = end) {
+    while (end < last && row_start[end] - row_start[begin] < pair_chunk_entries)
+      ++end;
+    f(begin, end);
+  }
+}
+
+} // namespace
 
 // The scalar path (and a law without lane evaluators): one fused pass per row, the physics inlined.
 template <class Law>
 void Simulation::pair_forces_fused(const std::vector<typename Law::Parameters>& table, double dt) {
   Particles& p = particles_;
-  NeighbourList& list = list_;
-  const std::size_t m = materials_.size();
-  const Vec3 half = box_.half_length(), full = box_.full_length();
+  const FusedRows<Law> rows{p, list_, table, materials_.size(), box_.half_length(), box_.full_length(), dt};
+  const NeighbourList& list = list_;
   const std::size_t slabs = list.slab_count();
   std::size_t touching = 0;
   // Two phases: even slabs, then odd slabs. A slab's rows touch only its own and the next slab's
@@ -190,32 +275,14 @@ void Simulation::pair_forces_fused(const std::vector<typename Law::Parameters>& 
 #pragma omp parallel for schedule(static) reduction(+ : touching)
     for (std::size_t s = phase; s < slabs; s += 2) {
       for (std::uint32_t i = list.slab_start[s]; i < list.slab_start[s + 1]; ++i) {
-        const Vec3 xi = p.position[i], vi = p.velocity[i], wi = p.angular_velocity[i];
-        const double ri = p.radius[i], mi = p.mass[i];
-        const std::size_t row_material = p.material[i] * m;
         Vec3 fi{}, ti{};
-        for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
-          const std::uint32_t j = list.partner[e];
-          const Vec3 d = minimum_image(xi - p.position[j], half, full);
-          const double rj = p.radius[j];
-          const double sum_r = ri + rj;
-          const double dist2 = dot(d, d);
-          ContactHistory& h = list.history[e];
-          if (dist2 >= sum_r * sum_r) {
-            h = ContactHistory{}; // the pair separated: history is dropped
-            continue;
-          }
-          ++touching;
-          const PairKinematics k = pair_kinematics(d, std::sqrt(dist2), ri, rj, mi, p.mass[j], vi, wi,
-                                                   p.velocity[j], p.angular_velocity[j]);
-          const ContactForce c = Law::evaluate(k, table[row_material + p.material[j]], h, dt);
-          const Vec3 lever =
-              cross(k.normal, c.tangential); // torque_i = -r_i n x F_t, torque_j = -r_j n x F_t
-          fi += c.force;
-          ti -= ri * lever;
-          p.force[j] -= c.force;
-          p.torque[j] -= rj * lever;
-        }
+        touching += rows.row(
+            i, fi, ti,
+            [&](std::uint32_t, std::uint32_t j, const Vec3& f, const Vec3& tj) {
+              p.force[j] -= f;
+              p.torque[j] -= tj;
+            },
+            [](std::uint32_t) {});
         p.force[i] += fi;
         p.torque[i] += ti;
       }
@@ -225,8 +292,39 @@ void Simulation::pair_forces_fused(const std::vector<typename Law::Parameters>& 
   pair_contact_count_ = touching;
 }
 
-// The SIMD path: the slab's rows in chunks of about pair_chunk_entries list entries (so that the buffers
-// stay in the first-level cache), each in three passes (pair_kernels.hpp).
+// The gather schedule's pass A on the fused scalar path: the rows of each block in order, the partners'
+// parts stored in the block (pair_gather.hpp), each row's own sums written to p.force / p.torque.
+template <class Law>
+void Simulation::pair_forces_fused_gather(const std::vector<typename Law::Parameters>& table, double dt) {
+  Particles& p = particles_;
+  const FusedRows<Law> rows{p, list_, table, materials_.size(), box_.half_length(), box_.full_length(), dt};
+  PairGather& gather = pair_gather_;
+  const std::size_t blocks = gather.block_count();
+  std::size_t touching = 0;
+  // Static schedule: a thread's blocks are about the particles it owns in pass B and the integration loops.
+#pragma omp parallel for schedule(static) reduction(+ : touching)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    GatherBlock& block = gather.blocks[b];
+    block.count = 0;
+    for (std::uint32_t i = gather.block_start[b]; i < gather.block_start[b + 1]; ++i) {
+      GatherContact* out = block.reserve(block.count + list_.row_start[i + 1] - list_.row_start[i]);
+      Vec3 fi{}, ti{};
+      touching += rows.row(
+          i, fi, ti,
+          [&](std::uint32_t e, std::uint32_t, const Vec3& f, const Vec3& tj) {
+            out[block.count] = {f, tj};
+            gather.contact_of_entry[e] = block.count++;
+          },
+          [&](std::uint32_t e) { gather.contact_of_entry[e] = separated_entry; });
+      p.force[i] = fi;
+      p.torque[i] = ti;
+    }
+  }
+  contact_count_ = touching;
+  pair_contact_count_ = touching;
+}
+
+// The SIMD path: the slab's rows in chunks (for_each_chunk), each in three passes (pair_kernels.hpp).
 void Simulation::pair_forces(const void* table, PairEvaluator evaluate, double dt) {
   Particles& p = particles_;
   const Vec3 half = box_.half_length(), full = box_.full_length();
@@ -237,25 +335,71 @@ void Simulation::pair_forces(const void* table, PairEvaluator evaluate, double d
   // The phases and the schedule of pair_forces_fused; within a chunk: compact the touching entries,
   // evaluate them (W at a time; contacts are independent there), then sum them in list order, so each
   // particle's sums run in the fused loop's order.
-  constexpr std::uint32_t pair_chunk_entries = 256;
   for (std::size_t phase = 0; phase < 2; ++phase) {
 #pragma omp parallel for schedule(static) reduction(+ : touching)
     for (std::size_t s = phase; s < slabs; s += 2) {
       PairScratch& scratch = pair_scratch_[static_cast<std::size_t>(omp_get_thread_num())];
-      const std::uint32_t* row_start = list_.row_start.data();
-      for (std::uint32_t begin = list_.slab_start[s], end = begin; begin < list_.slab_start[s + 1];
-           begin = end) {
-        while (end < list_.slab_start[s + 1] && row_start[end] - row_start[begin] < pair_chunk_entries)
-          ++end;
-        const PairContacts contacts = compact_touching(begin, end, half, full, scratch);
-        evaluate(contacts, view, list_.history.data(), table, dt);
-        accumulate_rows(begin, end, scratch);
-        touching += contacts.count;
-      }
+      for_each_chunk(list_.row_start, list_.slab_start[s], list_.slab_start[s + 1],
+                     [&](std::uint32_t begin, std::uint32_t end) {
+                       const PairContacts contacts = compact_touching(begin, end, half, full, scratch);
+                       evaluate(contacts, view, list_.history.data(), table, dt);
+                       accumulate_rows(begin, end, scratch);
+                       touching += contacts.count;
+                     });
     }
   }
   contact_count_ = touching;
   pair_contact_count_ = touching;
+}
+
+// The gather schedule's pass A on the SIMD path: the chunks of pair_forces over each block's rows, the sums
+// replaced by store_gather_rows.
+void Simulation::pair_forces_gather(const void* table, PairEvaluator evaluate, double dt) {
+  Particles& p = particles_;
+  const Vec3 half = box_.half_length(), full = box_.full_length();
+  const PairParticles view{p.velocity.data(), p.angular_velocity.data(), p.radius.data(), p.mass.data()};
+  pair_scratch_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  const std::size_t blocks = pair_gather_.block_count();
+  std::size_t touching = 0;
+#pragma omp parallel for schedule(static) reduction(+ : touching)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    PairScratch& scratch = pair_scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+    GatherBlock& block = pair_gather_.blocks[b];
+    block.count = 0;
+    for_each_chunk(list_.row_start, pair_gather_.block_start[b], pair_gather_.block_start[b + 1],
+                   [&](std::uint32_t begin, std::uint32_t end) {
+                     const PairContacts contacts = compact_touching(begin, end, half, full, scratch);
+                     evaluate(contacts, view, list_.history.data(), table, dt);
+                     store_gather_rows(begin, end, scratch, contacts, block);
+                     touching += contacts.count;
+                   });
+  }
+  contact_count_ = touching;
+  pair_contact_count_ = touching;
+}
+
+// accumulate_rows for the gather schedule: each row's own sums (the same operations in the same order) go to
+// p.force[i] / p.torque[i], the partners' parts to the block, and every entry of the chunk gets its slot.
+void Simulation::store_gather_rows(std::uint32_t begin, std::uint32_t end, const PairScratch& scratch,
+                                   const PairContacts& contacts, GatherBlock& block) {
+  Particles& p = particles_;
+  std::uint32_t* slot = pair_gather_.contact_of_entry.data();
+  std::fill(slot + list_.row_start[begin], slot + list_.row_start[end], separated_entry);
+  GatherContact* out = block.reserve(block.count + contacts.count) + block.count;
+  std::uint32_t k = 0;
+  for (std::uint32_t i = begin; i < end; ++i) {
+    Vec3 fi{}, ti{};
+    for (const std::uint32_t row_end = scratch.row_end[i - begin]; k < row_end; ++k) {
+      const Vec3 f{contacts.fx[k], contacts.fy[k], contacts.fz[k]};
+      fi += f;
+      ti -= Vec3{contacts.tix[k], contacts.tiy[k], contacts.tiz[k]};
+      out[k] = {f, Vec3{contacts.tjx[k], contacts.tjy[k], contacts.tjz[k]}};
+      slot[contacts.entry[k]] = block.count + k;
+    }
+    p.force[i] = fi;
+    p.torque[i] = ti;
+  }
+  block.count += static_cast<std::uint32_t>(contacts.count);
 }
 
 // The touching entries of rows begin .. end in list order, branch-free: every entry is written at the
@@ -421,6 +565,7 @@ void Simulation::restore(State s) {
                      " wall contact slots, this run has " + std::to_string(wall_history_.size()));
   particles_ = std::move(s.particles);
   list_ = std::move(s.list);
+  pair_gather_.current = false;
   wall_history_ = std::move(s.wall_history);
   refresh_wall_masks();
   time_ = s.time;

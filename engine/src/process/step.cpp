@@ -83,6 +83,7 @@ StepResult step_bed(const StepConfig& c, const std::filesystem::path& bed_path,
   r.threads = omp_get_max_threads();
   r.skin = sim.neighbour_list().skin;
   r.pair_loop = sim.pair_loop().description();
+  r.parallel = sim.parallel_schedule().description();
   r.before = counts(sim);
 
   const auto start = std::chrono::steady_clock::now();

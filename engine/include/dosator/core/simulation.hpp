@@ -4,6 +4,7 @@
 #include "dosator/contact/laws.hpp"
 #include "dosator/core/box.hpp"
 #include "dosator/core/neighbour_list.hpp"
+#include "dosator/core/pair_gather.hpp"
 #include "dosator/core/pair_kernels.hpp"
 #include "dosator/core/particles.hpp"
 #include "dosator/core/walls.hpp"
@@ -74,6 +75,13 @@ public:
   // what set_pair_path chose; every path gives bitwise the same results.
   void set_pair_path(PairPath path) { pair_kernels_ = pair_kernels(path); }
   const PairKernels& pair_loop() const { return pair_kernels_; }
+  // The pair loop's parallel schedule: DOSATOR_PAIR_SCHEDULE when constructed (pair_gather.hpp), else what
+  // set_pair_schedule chose; every schedule gives bitwise the same results. parallel_schedule() is the one
+  // the next step runs (automatic resolved for the current thread count and list) and its work units.
+  void set_pair_schedule(PairSchedule schedule) { pair_schedule_ = schedule; }
+  ParallelSchedule parallel_schedule() const;
+  // Bytes of the gather schedule's arrays (0 until a step has run it).
+  std::size_t pair_gather_bytes() const { return pair_gather_.bytes(); }
 
   // Pair history as seen from i (zero when not listed); see NeighbourList::find.
   ContactHistory pair_history(std::size_t i, std::size_t j) const;
@@ -112,6 +120,14 @@ private:
                                 PairScratch& scratch);
   static void pad_contacts(PairScratch& scratch, std::size_t n);
   void accumulate_rows(std::uint32_t begin, std::uint32_t end, const PairScratch& scratch);
+  // The gather schedule's pass A (pair_gather.hpp) on the fused scalar path and on the SIMD path; pass B is
+  // PairGather::sum_into.
+  PairSchedule resolved_schedule() const;
+  template <class Law>
+  void pair_forces_fused_gather(const std::vector<typename Law::Parameters>& table, double dt);
+  void pair_forces_gather(const void* table, PairEvaluator evaluate, double dt);
+  void store_gather_rows(std::uint32_t begin, std::uint32_t end, const PairScratch& scratch,
+                         const PairContacts& contacts, GatherBlock& block);
   template <class Law>
   void wall_forces(const std::vector<typename Law::Parameters>& table, double dt);
 
@@ -141,6 +157,8 @@ private:
   std::vector<std::uint32_t> new_to_old_;
   PairKernels pair_kernels_ = pair_kernels(pair_path_from_environment());
   std::vector<PairScratch> pair_scratch_; // one per OpenMP thread
+  PairSchedule pair_schedule_ = pair_schedule_from_environment();
+  PairGather pair_gather_; // the gather schedule's index (rebuilt with the list) and pass A's output
   bool prepared_ = false;
   double time_ = 0.0;
   long steps_ = 0;

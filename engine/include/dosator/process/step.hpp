@@ -44,6 +44,7 @@ struct StepResult {
   double particle_steps_per_second = 0;
   std::string bed_model;    // the model the bed file names ("" when it names none)
   std::string pair_loop;    // the pair loop's path, e.g. "AVX-512, 8 lanes" (Simulation::pair_loop)
+  std::string parallel;     // its schedule, e.g. "gather, 64 blocks" (Simulation::parallel_schedule)
   long steps = 0;           // steps run: c.steps, or fewer when interrupted
   bool interrupted = false; // c.stop was raised: nothing was written
 };

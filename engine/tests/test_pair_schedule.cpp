@@ -1,0 +1,223 @@
+// The gather schedule of the pair loop (pair_gather.hpp) against the slab schedule: with 1, 2, 3, 5 and 8
+// threads (more than this machine's cores, on purpose: the schedule must not depend on which thread runs
+// first), on the scalar path and on the widest SIMD path, every particle array and every contact history
+// must be bitwise those of the slab schedule on 1 thread, step after step and across rebuilds. The gather
+// schedule performs the slab loop's IEEE operations on the same operands in the same order per particle, so
+// the comparison is exact: any difference is a contribution summed out of order, lost or counted twice.
+#include "dosator/core/pair_gather.hpp"
+#include "dosator/core/simulation.hpp"
+#include "dosator/error.hpp"
+#include "dosator/process/packing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+using namespace dosator;
+
+namespace {
+
+std::size_t differing(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) != std::bit_cast<std::uint64_t>(b) ? 1 : 0;
+}
+std::size_t differing(const Vec3& a, const Vec3& b) {
+  return differing(a.x, b.x) + differing(a.y, b.y) + differing(a.z, b.z);
+}
+std::size_t differing(const ContactHistory& a, const ContactHistory& b) {
+  return differing(a.spring, b.spring) + differing(a.delta_max, b.delta_max) +
+         (a.sliding != b.sliding ? 1 : 0);
+}
+// Number of doubles (and flags) whose bits differ (0 = identical).
+template <class T>
+std::size_t differing(const std::vector<T>& a, const std::vector<T>& b) {
+  std::size_t n = a.size() == b.size() ? 0 : 1;
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
+    n += differing(a[k], b[k]);
+  return n;
+}
+
+// Two materials (mixed pair constants), strong cohesion and low friction: contacts load, slide, stick
+// and separate (the fixture of test_simd_pair_loop.cpp).
+std::vector<Material> materials() {
+  Material a, b;
+  a.luding.phi_f = 0.002;
+  a.luding.kc = 80.0;
+  a.luding.mu_s = 0.3;
+  a.luding.mu_d = 0.1;
+  b.luding = a.luding;
+  b.luding.k1 = 150.0;
+  b.luding.kc = 40.0;
+  b.density = 1800.0;
+  return {a, b};
+}
+
+// A dense random packing of 5,000 spheres (about 10 blocks of rows) in a periodic box, velocities ~1 m/s,
+// spins ~1e4 rad/s, and a little drag (so that the drag start value of each force is not zero). The box is
+// periodic in x: the last slab's rows reach the first slab, whose particles then get contributions in the odd
+// phase, after their own rows' (the case the split of the incoming index exists for).
+std::unique_ptr<Simulation> packed(PairPath path, PairSchedule schedule) {
+  static Box box;
+  static const Particles packing = dense_random_packing(5000, thesis_size_distribution(), 0.6, 7, box);
+  SimulationSettings s;
+  s.model = ContactModelKind::luding;
+  s.dt = 5e-8;
+  s.gravity = {0, 0, -9.81};
+  s.drag_rate = 30.0;
+  auto sim = std::make_unique<Simulation>(box, s, materials());
+  sim->set_pair_path(path);
+  sim->set_pair_schedule(schedule);
+  Random rng(11);
+  auto r = [&] { return 2.0 * rng.uniform() - 1.0; };
+  Particles& p = sim->particles();
+  for (std::size_t k = 0; k < packing.size(); ++k) {
+    const auto m = static_cast<std::uint16_t>(rng.uniform() < 0.3 ? 1 : 0);
+    p.add(packing.position[k], packing.radius[k], m == 1 ? 1800.0 : 1539.0, m, {r(), r(), r()},
+          {1e4 * r(), 1e4 * r(), 1e4 * r()});
+  }
+  sim->prepare();
+  return sim;
+}
+
+struct ThreadCount {
+  int saved = omp_get_max_threads();
+  explicit ThreadCount(int n) { omp_set_num_threads(n); }
+  ~ThreadCount() { omp_set_num_threads(saved); }
+};
+
+void expect_gather_is_slabs(PairPath path) {
+  auto reference = packed(path, PairSchedule::slabs);
+  {
+    const ThreadCount one(1);
+    ASSERT_EQ(reference->parallel_schedule().kind, PairSchedule::slabs);
+  }
+  const std::vector<int> thread_counts{1, 2, 3, 5, 8};
+  std::vector<std::unique_ptr<Simulation>> runs;
+  for (std::size_t r = 0; r < thread_counts.size(); ++r)
+    runs.push_back(packed(path, PairSchedule::gather));
+  ASSERT_GT(reference->neighbour_list().slab_count(), 2u) << "the x-periodic wrap needs several slabs";
+  ASSERT_GE(runs[0]->parallel_schedule().units, 8u) << "fewer blocks than the largest thread count";
+  const long builds0 = reference->neighbour_list().builds;
+  std::size_t separated = 0, touching_before = reference->pair_contact_count();
+  for (int step = 1; step <= 300; ++step) {
+    {
+      const ThreadCount one(1);
+      reference->step();
+    }
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+      const ThreadCount threads(thread_counts[r]);
+      runs[r]->step();
+    }
+    separated += reference->pair_contact_count() < touching_before ? 1 : 0;
+    touching_before = reference->pair_contact_count();
+    if (step % 20 != 0 && step != 1) continue;
+    const Particles& a = reference->particles();
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+      const std::string what = pair_kernels(path).description() + ", gather on " +
+                               std::to_string(thread_counts[r]) + " threads, step " + std::to_string(step);
+      const Particles& b = runs[r]->particles();
+      ASSERT_EQ(differing(a.force, b.force), 0u) << what;
+      ASSERT_EQ(differing(a.torque, b.torque), 0u) << what;
+      ASSERT_EQ(differing(a.position, b.position), 0u) << what;
+      ASSERT_EQ(differing(a.velocity, b.velocity), 0u) << what;
+      ASSERT_EQ(differing(a.angular_velocity, b.angular_velocity), 0u) << what;
+      ASSERT_EQ(differing(reference->neighbour_list().history, runs[r]->neighbour_list().history), 0u)
+          << what;
+      ASSERT_EQ(reference->pair_contact_count(), runs[r]->pair_contact_count()) << what;
+    }
+  }
+  // The runs met rebuilds (the index is rebuilt with the list) and separating contacts.
+  EXPECT_GE(reference->neighbour_list().builds - builds0, 2);
+  EXPECT_GT(separated, 0u);
+}
+
+} // namespace
+
+TEST(PairSchedule, GatherIsBitwiseTheSlabsOnTheScalarPath) {
+  expect_gather_is_slabs(PairPath::scalar);
+}
+
+TEST(PairSchedule, GatherIsBitwiseTheSlabsOnTheSimdPath) {
+  const PairPath widest = available_pair_paths().back();
+  if (widest == PairPath::scalar) GTEST_SKIP() << "this build and CPU have no SIMD pair loop";
+  expect_gather_is_slabs(widest);
+}
+
+// Every list entry is in the incoming index of its partner exactly once, in the slab loop's order, split
+// around the partner's own row; the blocks cover the rows.
+TEST(PairSchedule, IncomingIndexIsTheSlabLoopOrder) {
+  auto sim = packed(PairPath::scalar, PairSchedule::gather);
+  const NeighbourList& list = sim->neighbour_list();
+  PairGather g;
+  g.build(list);
+  const std::size_t n = list.row_start.size() - 1;
+  ASSERT_EQ(g.block_start.front(), 0u);
+  ASSERT_EQ(g.block_start.back(), n);
+  // The serial slab loop's visiting order: even slabs, then odd, rows and entries in order.
+  std::vector<std::size_t> rank(list.partner.size());
+  std::vector<std::size_t> row_rank(n);
+  std::size_t next = 0;
+  std::vector<std::uint32_t> row_of(list.partner.size());
+  for (std::size_t phase = 0; phase < 2; ++phase)
+    for (std::size_t s = phase; s < list.slab_count(); s += 2)
+      for (std::uint32_t i = list.slab_start[s]; i < list.slab_start[s + 1]; ++i) {
+        row_rank[i] = next++;
+        for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+          rank[e] = next++;
+          row_of[e] = i;
+        }
+      }
+  std::vector<int> seen(list.partner.size(), 0);
+  for (std::uint32_t q = 0; q < n; ++q)
+    for (std::uint32_t k = g.incoming_start[q]; k < g.incoming_start[q + 1]; ++k) {
+      const std::uint32_t e = g.incoming_entry[k];
+      ASSERT_EQ(list.partner[e], q);
+      ++seen[e];
+      if (k > g.incoming_start[q]) {
+        ASSERT_LT(rank[g.incoming_entry[k - 1]], rank[e]);
+      }
+      ASSERT_EQ(rank[e] < row_rank[q], k < g.incoming_split[q]) << "particle " << q << ", entry " << e;
+      const std::uint16_t b = g.incoming_block[k];
+      ASSERT_TRUE(row_of[e] >= g.block_start[b] && row_of[e] < g.block_start[b + 1]);
+    }
+  EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int c) { return c == 1; }));
+}
+
+// auto picks the slabs when the even phase has 2 slabs per thread, else gather; the variable is read by name.
+TEST(PairSchedule, ChoiceAndEnvironment) {
+  auto sim = packed(PairPath::scalar, PairSchedule::automatic);
+  const std::size_t even = (sim->neighbour_list().slab_count() + 1) / 2;
+  ASSERT_GE(even, 2u);
+  {
+    const ThreadCount few(static_cast<int>(even / 2)); // 2 x threads <= even
+    EXPECT_EQ(sim->parallel_schedule().kind, PairSchedule::slabs);
+    EXPECT_EQ(sim->parallel_schedule().description(), "slabs, " + std::to_string(even) + " per phase");
+  }
+  {
+    const ThreadCount many(static_cast<int>(even / 2 + 1)); // 2 x threads > even
+    EXPECT_EQ(sim->parallel_schedule().kind, PairSchedule::gather);
+    EXPECT_EQ(sim->parallel_schedule().description(),
+              "gather, " + std::to_string(sim->parallel_schedule().units) + " blocks");
+  }
+  ::setenv("DOSATOR_PAIR_SCHEDULE", "gather", 1);
+  EXPECT_EQ(pair_schedule_from_environment(), PairSchedule::gather);
+  ::setenv("DOSATOR_PAIR_SCHEDULE", "slabs", 1);
+  EXPECT_EQ(pair_schedule_from_environment(), PairSchedule::slabs);
+  ::setenv("DOSATOR_PAIR_SCHEDULE", "auto", 1);
+  EXPECT_EQ(pair_schedule_from_environment(), PairSchedule::automatic);
+  ::setenv("DOSATOR_PAIR_SCHEDULE", "tiles", 1);
+  try {
+    (void)pair_schedule_from_environment();
+    ADD_FAILURE() << "DOSATOR_PAIR_SCHEDULE=tiles was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("DOSATOR_PAIR_SCHEDULE = 'tiles'"), std::string::npos) << e.what();
+  }
+  ::unsetenv("DOSATOR_PAIR_SCHEDULE");
+}
