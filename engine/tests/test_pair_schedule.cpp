@@ -150,7 +150,7 @@ TEST(PairSchedule, GatherIsBitwiseTheSlabsOnTheSimdPath) {
   expect_gather_is_slabs(widest);
 }
 
-// Every list entry is in the incoming index of its partner exactly once, in the slab loop's order, split
+// Every list entry has one incoming position (a permutation), in its partner's range, in the slab loop's order, split
 // around the partner's own row; the blocks cover the rows.
 TEST(PairSchedule, IncomingIndexIsTheSlabLoopOrder) {
   auto sim = packed(PairPath::scalar, PairSchedule::gather);
@@ -175,13 +175,18 @@ TEST(PairSchedule, IncomingIndexIsTheSlabLoopOrder) {
         }
       }
   std::vector<int> seen(list.partner.size(), 0);
+  std::vector<std::uint32_t> entry_at(list.partner.size());
+  for (std::uint32_t e = 0; e < list.partner.size(); ++e) {
+    ASSERT_LT(g.position_of_entry[e], entry_at.size());
+    entry_at[g.position_of_entry[e]] = e;
+    ++seen[g.position_of_entry[e]]; // a permutation: every position once
+  }
   for (std::uint32_t q = 0; q < n; ++q)
     for (std::uint32_t k = g.incoming_start[q]; k < g.incoming_start[q + 1]; ++k) {
-      const std::uint32_t e = g.incoming_entry[k];
+      const std::uint32_t e = entry_at[k];
       ASSERT_EQ(list.partner[e], q);
-      ++seen[e];
       if (k > g.incoming_start[q]) {
-        ASSERT_LT(rank[g.incoming_entry[k - 1]], rank[e]);
+        ASSERT_LT(rank[entry_at[k - 1]], rank[e]);
       }
       ASSERT_EQ(rank[e] < row_rank[q], k < g.incoming_split[q]) << "particle " << q << ", entry " << e;
       const std::uint16_t b = g.incoming_block[k];

@@ -84,7 +84,7 @@ void PairGather::build(const NeighbourList& list) {
   const std::size_t entries = list.partner.size();
   block_start = gather_blocks(list.row_start);
   blocks.resize(block_count());
-  contact_of_entry.assign(entries, separated_entry);
+  incoming_contact.assign(entries, separated_entry);
   std::vector<std::uint16_t> block_of_row(n);
   const std::size_t nb = block_count();
 #pragma omp parallel for schedule(static)
@@ -103,7 +103,7 @@ void PairGather::build(const NeighbourList& list) {
     incoming_start[q + 1] += incoming_start[q];
   if (incoming_start[n] != entries)
     throw std::logic_error("pair gather: a list entry's partner lies outside its row's slab and the next");
-  incoming_entry.resize(entries);
+  position_of_entry.resize(entries);
   incoming_block.resize(entries);
   incoming_split.assign(incoming_start.begin(), incoming_start.end() - 1);
   std::vector<std::uint32_t> cursor(incoming_start.begin(), incoming_start.end() - 1);
@@ -111,7 +111,7 @@ void PairGather::build(const NeighbourList& list) {
   for (std::size_t t = 0; t < slabs; ++t)
     for_each_incoming(list, t, [&](std::size_t s, std::uint32_t i, std::uint32_t e, std::uint32_t j) {
       const std::uint32_t k = cursor[j]++;
-      incoming_entry[k] = e;
+      position_of_entry[e] = k;
       incoming_block[k] = block_of_row[i];
       // Before j's own row: an earlier phase, or the same phase and an earlier row.
       if (s % 2 < t % 2 || (s % 2 == t % 2 && i < j)) ++incoming_split[j];
@@ -128,7 +128,7 @@ void PairGather::sum_into(Particles& p, double drag) const {
     Vec3 t{};
     auto subtract = [&](std::uint32_t from, std::uint32_t to) {
       for (std::uint32_t k = from; k < to; ++k) {
-        const std::uint32_t c = contact_of_entry[incoming_entry[k]];
+        const std::uint32_t c = incoming_contact[k];
         if (c == separated_entry) continue;
         const GatherContact& g = blocks[incoming_block[k]].contacts[c];
         f -= g.force;
@@ -146,7 +146,7 @@ void PairGather::sum_into(Particles& p, double drag) const {
 
 std::size_t PairGather::bytes() const {
   std::size_t b = 0;
-  for (const auto* v : {&block_start, &incoming_start, &incoming_split, &incoming_entry, &contact_of_entry})
+  for (const auto* v : {&block_start, &incoming_start, &incoming_split, &position_of_entry, &incoming_contact})
     b += v->capacity() * sizeof(std::uint32_t);
   b += incoming_block.capacity() * sizeof(std::uint16_t);
   for (const GatherBlock& g : blocks)

@@ -313,9 +313,9 @@ void Simulation::pair_forces_fused_gather(const std::vector<typename Law::Parame
           i, fi, ti,
           [&](std::uint32_t e, std::uint32_t, const Vec3& f, const Vec3& tj) {
             out[block.count] = {f, tj};
-            gather.contact_of_entry[e] = block.count++;
+            gather.incoming_contact[gather.position_of_entry[e]] = block.count++;
           },
-          [&](std::uint32_t e) { gather.contact_of_entry[e] = separated_entry; });
+          [&](std::uint32_t e) { gather.incoming_contact[gather.position_of_entry[e]] = separated_entry; });
       p.force[i] = fi;
       p.torque[i] = ti;
     }
@@ -383,8 +383,10 @@ void Simulation::pair_forces_gather(const void* table, PairEvaluator evaluate, d
 void Simulation::store_gather_rows(std::uint32_t begin, std::uint32_t end, const PairScratch& scratch,
                                    const PairContacts& contacts, GatherBlock& block) {
   Particles& p = particles_;
-  std::uint32_t* slot = pair_gather_.contact_of_entry.data();
-  std::fill(slot + list_.row_start[begin], slot + list_.row_start[end], separated_entry);
+  std::uint32_t* slot = pair_gather_.incoming_contact.data();
+  const std::uint32_t* position = pair_gather_.position_of_entry.data();
+  for (std::uint32_t e = list_.row_start[begin]; e < list_.row_start[end]; ++e)
+    slot[position[e]] = separated_entry; // the touching ones are overwritten below
   GatherContact* out = block.reserve(block.count + contacts.count) + block.count;
   std::uint32_t k = 0;
   for (std::uint32_t i = begin; i < end; ++i) {
@@ -394,7 +396,7 @@ void Simulation::store_gather_rows(std::uint32_t begin, std::uint32_t end, const
       fi += f;
       ti -= Vec3{contacts.tix[k], contacts.tiy[k], contacts.tiz[k]};
       out[k] = {f, Vec3{contacts.tjx[k], contacts.tjy[k], contacts.tjz[k]}};
-      slot[contacts.entry[k]] = block.count + k;
+      slot[position[contacts.entry[k]]] = block.count + k;
     }
     p.force[i] = fi;
     p.torque[i] = ti;

@@ -51,20 +51,22 @@ struct GatherBlock {
   GatherContact* reserve(std::size_t n);
 };
 
-inline constexpr std::uint32_t separated_entry = UINT32_MAX; // contact_of_entry of a pair not touching
+inline constexpr std::uint32_t separated_entry = UINT32_MAX; // incoming_contact of a pair not touching
 
 struct PairGather {
   // Blocks of rows (particle index ranges) with about this many list entries each; fixed for a list, so the
   // index below does not depend on the thread count.
   static constexpr std::uint32_t block_entries = 2048;
   std::vector<std::uint32_t> block_start; // block b: rows [block_start[b], block_start[b+1])
-  // The entries whose partner is particle q, sorted by the slab loop's order (phase of the row's slab, row,
-  // entry): incoming_entry[incoming_start[q] .. incoming_split[q]) come before q's own row,
-  // [incoming_split[q] .. incoming_start[q+1]) after it. incoming_block: the block of each one's row.
-  std::vector<std::uint32_t> incoming_start, incoming_split, incoming_entry;
+  // The entries whose partner is particle q, in the slab loop's order (phase of the row's slab, row, entry),
+  // are the incoming positions [incoming_start[q] .. incoming_split[q]) before q's own row and
+  // [incoming_split[q] .. incoming_start[q+1]) after it; position_of_entry maps an entry to its position,
+  // incoming_block holds the block of each position's row.
+  std::vector<std::uint32_t> incoming_start, incoming_split, position_of_entry;
   std::vector<std::uint16_t> incoming_block;
-  // Pass A's output: per list entry its contact's index in its block, or separated_entry.
-  std::vector<std::uint32_t> contact_of_entry;
+  // Pass A's output, by incoming position (so that pass B reads it in order): the contact's index in its
+  // block, or separated_entry.
+  std::vector<std::uint32_t> incoming_contact;
   std::vector<GatherBlock> blocks;
   bool current = false; // indexes the simulation's list (cleared when the list changes)
 
