@@ -17,6 +17,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -63,9 +64,13 @@ std::vector<Material> materials() {
 // spins ~1e4 rad/s, and a little drag (so that the drag start value of each force is not zero). The box is
 // periodic in x: the last slab's rows reach the first slab, whose particles then get contributions in the odd
 // phase, after their own rows' (the case the split of the incoming index exists for).
-std::unique_ptr<Simulation> packed(PairPath path, PairSchedule schedule) {
-  static Box box;
-  static const Particles packing = dense_random_packing(5000, thesis_size_distribution(), 0.6, 7, box);
+std::unique_ptr<Simulation> packed(PairPath path, PairSchedule schedule, std::size_t count = 5000) {
+  static std::map<std::size_t, std::pair<Box, Particles>> packings;
+  auto [at, fresh] = packings.try_emplace(count);
+  if (fresh)
+    at->second.second = dense_random_packing(count, thesis_size_distribution(), 0.6, 7, at->second.first);
+  const Box& box = at->second.first;
+  const Particles& packing = at->second.second;
   SimulationSettings s;
   s.model = ContactModelKind::luding;
   s.dt = 5e-8;
@@ -92,8 +97,8 @@ struct ThreadCount {
   ~ThreadCount() { omp_set_num_threads(saved); }
 };
 
-void expect_gather_is_slabs(PairPath path) {
-  auto reference = packed(path, PairSchedule::slabs);
+void expect_gather_is_slabs(PairPath path, std::size_t count, std::size_t min_slabs) {
+  auto reference = packed(path, PairSchedule::slabs, count);
   {
     const ThreadCount one(1);
     ASSERT_EQ(reference->parallel_schedule().kind, PairSchedule::slabs);
@@ -101,9 +106,8 @@ void expect_gather_is_slabs(PairPath path) {
   const std::vector<int> thread_counts{1, 2, 3, 5, 8};
   std::vector<std::unique_ptr<Simulation>> runs;
   for (std::size_t r = 0; r < thread_counts.size(); ++r)
-    runs.push_back(packed(path, PairSchedule::gather));
-  ASSERT_GT(reference->neighbour_list().slab_count(), 2u) << "the x-periodic wrap needs several slabs";
-  ASSERT_GE(runs[0]->parallel_schedule().units, 8u) << "fewer blocks than the largest thread count";
+    runs.push_back(packed(path, PairSchedule::gather, count));
+  ASSERT_GE(reference->neighbour_list().slab_count(), min_slabs);
   const long builds0 = reference->neighbour_list().builds;
   std::size_t separated = 0, touching_before = reference->pair_contact_count();
   for (int step = 1; step <= 300; ++step) {
@@ -140,18 +144,28 @@ void expect_gather_is_slabs(PairPath path) {
 
 } // namespace
 
+// 5,000 spheres: several slabs (the x-periodic wrap from the last slab to the first), about 10 blocks
+// (more than 8 threads can share).
 TEST(PairSchedule, GatherIsBitwiseTheSlabsOnTheScalarPath) {
-  expect_gather_is_slabs(PairPath::scalar);
+  ASSERT_GE(packed(PairPath::scalar, PairSchedule::gather, 5000)->parallel_schedule().units, 8u);
+  expect_gather_is_slabs(PairPath::scalar, 5000, 4);
 }
 
 TEST(PairSchedule, GatherIsBitwiseTheSlabsOnTheSimdPath) {
   const PairPath widest = available_pair_paths().back();
   if (widest == PairPath::scalar) GTEST_SKIP() << "this build and CPU have no SIMD pair loop";
-  expect_gather_is_slabs(widest);
+  expect_gather_is_slabs(widest, 5000, 4);
 }
 
-// Every list entry has one incoming position (a permutation), in its partner's range, in the slab loop's order, split
-// around the partner's own row; the blocks cover the rows.
+// 150 spheres: a periodic ring of 3 cell columns is one slab (neighbour_list.cpp), whose rows reach every
+// particle; one block.
+TEST(PairSchedule, GatherIsBitwiseTheSlabsWithOneSlab) {
+  ASSERT_EQ(packed(PairPath::scalar, PairSchedule::slabs, 150)->neighbour_list().slab_count(), 1u);
+  expect_gather_is_slabs(PairPath::scalar, 150, 1);
+  expect_gather_is_slabs(available_pair_paths().back(), 150, 1);
+}
+// Every list entry has one incoming position (a permutation), in its partner's range, in the slab loop's
+// order, split around the partner's own row; the blocks cover the rows.
 TEST(PairSchedule, IncomingIndexIsTheSlabLoopOrder) {
   auto sim = packed(PairPath::scalar, PairSchedule::gather);
   const NeighbourList& list = sim->neighbour_list();

@@ -55,13 +55,18 @@ namespace {
 // The slabs whose rows can list a partner in slab t (its own and the previous one, cyclically), in the order
 // the slab loop runs them: even phase first, then by index.
 std::array<std::size_t, 2> source_slabs(std::size_t t, std::size_t slabs, std::size_t& count) {
+  if (slabs < 2) { // one slab: its own rows only
+    count = 1;
+    return {t, t};
+  }
   std::array<std::size_t, 2> s{t, (t + slabs - 1) % slabs};
-  count = s[1] == t ? 1 : 2;
-  if (count == 2 && (s[1] % 2 < s[0] % 2 || (s[1] % 2 == s[0] % 2 && s[1] < s[0]))) std::swap(s[0], s[1]);
+  count = 2;
+  if (s[1] % 2 < s[0] % 2 || (s[1] % 2 == s[0] % 2 && s[1] < s[0])) std::swap(s[0], s[1]);
   return s;
 }
 
-// Calls visit(row, entry, partner) for every entry whose partner lies in slab t, in the slab loop's order.
+// Calls visit(slab, row, entry, partner) for every entry whose partner lies in slab t, in the slab loop's
+// order.
 template <class Visit>
 void for_each_incoming(const NeighbourList& list, std::size_t t, Visit&& visit) {
   std::size_t count = 0;
@@ -146,7 +151,8 @@ void PairGather::sum_into(Particles& p, double drag) const {
 
 std::size_t PairGather::bytes() const {
   std::size_t b = 0;
-  for (const auto* v : {&block_start, &incoming_start, &incoming_split, &position_of_entry, &incoming_contact})
+  for (const auto* v :
+       {&block_start, &incoming_start, &incoming_split, &position_of_entry, &incoming_contact})
     b += v->capacity() * sizeof(std::uint32_t);
   b += incoming_block.capacity() * sizeof(std::uint16_t);
   for (const GatherBlock& g : blocks)

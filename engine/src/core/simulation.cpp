@@ -155,13 +155,15 @@ void Simulation::compute_forces(double spring_dt) {
   const std::size_t n = p.size();
   const double drag = settings_.drag_rate;
   const bool gather = resolved_schedule() == PairSchedule::gather;
-  if (!gather) // the gather schedule starts from these values in its pass B
+  if (!gather) { // the gather schedule starts from these values in its pass B
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       p.force[i] = (-drag * p.mass[i]) * p.velocity[i];
       p.torque[i] = {};
     }
-  if (gather && !pair_gather_.current) pair_gather_.build(list_);
+  } else if (!pair_gather_.current) {
+    pair_gather_.build(list_); // once per list
+  }
   // One branch per law here; the wall loop is a template over it, so its kernel inlines; the pair loop calls
   // the law's evaluator of the chosen instruction set (pair_kernels.hpp), or the fused scalar loop.
   visit_contact_model(settings_.model, [&]<class Model>(LawTag<Model>) {
