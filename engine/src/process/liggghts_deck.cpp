@@ -10,13 +10,13 @@
 
 namespace dosator {
 
-namespace {
-
-std::string g17(double v) {
+std::string deck_number(double v) {
   char s[40];
   std::snprintf(s, sizeof s, "%.17g", v);
   return s;
 }
+
+namespace {
 
 Vec3 ring_point(const TubeGeometry& g, double r, double z, int k, int sides) {
   const double phi = 2.0 * std::numbers::pi * static_cast<double>(k % sides) / static_cast<double>(sides);
@@ -37,7 +37,7 @@ double polygon_area_error(int sides) {
 }
 
 int polygon_sides(double max_error) {
-  if (!(max_error > 0.0)) throw InputError("polygon area error " + g17(max_error) + ": must be > 0");
+  if (!(max_error > 0.0)) throw InputError("polygon area error " + deck_number(max_error) + ": must be > 0");
   int n = 3;
   while (!(polygon_area_error(n) < max_error))
     ++n;

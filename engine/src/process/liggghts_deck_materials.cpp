@@ -17,12 +17,6 @@ namespace {
 
 constexpr int types = 3;
 
-std::string g17(double v) {
-  char s[40];
-  std::snprintf(s, sizeof s, "%.17g", v);
-  return s;
-}
-
 // The table a pair of types uses: (1,1) the particles', (1,k) wall k's; the wall-wall pairs never touch
 // and get the wall's table (any valid values do).
 template <class T>
@@ -146,7 +140,7 @@ void hertz_cohesion(const MaterialSet& m, const std::array<const HertzParameters
       "Hertz cohesion (--hertz-cohesion sjkr): " + key +
       " is replaced by SJKR, F = -k 2 pi R_eff delta while touching, k per pair so that a resting "
       "pair of the bed's mean radius " +
-      g17(mean_radius) +
+      deck_number(mean_radius) +
       " m has Eq. 15's force at the same Hertz overlap; Eq. 15 is a constant force, SJKR grows "
       "with the overlap");
 }
@@ -190,7 +184,7 @@ std::string property_lines(const LiggghtsMaterials& m) {
     s.append(" ").append(p.style);
     if (p.style == "peratomtypepair") s.append(" ").append(std::to_string(types));
     for (double v : p.values)
-      s.append(" ").append(g17(v));
+      s.append(" ").append(deck_number(v));
     s += "\n";
   }
   return s;

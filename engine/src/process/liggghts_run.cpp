@@ -19,12 +19,6 @@ namespace dosator {
 
 namespace {
 
-std::string g17(double v) {
-  char s[40];
-  std::snprintf(s, sizeof s, "%.17g", v);
-  return s;
-}
-
 struct RunParts {
   const DoseConfig& c;
   const BedFile& bed;
@@ -56,8 +50,8 @@ std::string setup_lines(const RunParts& p) {
   std::string s = "units si\natom_style granular\natom_modify map array\nboundary p p f\nnewton off\n"
                   "communicate single vel yes\nprocessors * * 1\nread_data bed.data\n"
                   "neighbor " +
-                  g17(p.bed.state.list.skin) + " bin\nneigh_modify delay 0\n" + property_lines(p.materials) +
-                  "pair_style gran " + p.materials.model + " " + opt +
+                  deck_number(p.bed.state.list.skin) + " bin\nneigh_modify delay 0\n" +
+                  property_lines(p.materials) + "pair_style gran " + p.materials.model + " " + opt +
                   "\npair_coeff * *\n"
                   "fix floor all wall/gran " +
                   p.materials.model + " primitive type 2 zplane 0.0 " + opt + "\n";
@@ -70,7 +64,7 @@ std::string setup_lines(const RunParts& p) {
   for (const char* m : mesh_names)
     s += "fix move_" + std::string(m) + " all move/mesh mesh " + m + " linear/variable v_zero v_zero v_vz\n";
   s += "fix gravity all gravity 9.81 vector 0.0 0.0 -1.0\nfix integrate all nve/sphere\ntimestep " +
-       g17(p.c.dt) + "\n";
+       deck_number(p.c.dt) + "\n";
   return s;
 }
 
@@ -79,9 +73,9 @@ std::string setup_lines(const RunParts& p) {
 // formula as Eq. 26.
 std::string measurement_lines(const RunParts& p) {
   const double ri = 0.5 * p.tube.inner_diameter;
-  const std::string ax = g17(p.tube.axis_x), ay = g17(p.tube.axis_y);
+  const std::string ax = deck_number(p.tube.axis_x), ay = deck_number(p.tube.axis_y);
   std::string s = "variable in_chamber atom \"((x-" + ax + ")*(x-" + ax + ")+(y-" + ay + ")*(y-" + ay + ")<" +
-                  g17(ri * ri) + ")*(z>v_zb)*(z<v_zb+" + g17(p.tube.chamber_length) + ")\"\n";
+                  deck_number(ri * ri) + ")*(z>v_zb)*(z<v_zb+" + deck_number(p.tube.chamber_length) + ")\"\n";
   s += "variable chamber_mass atom \"v_in_chamber*mass\"\n"
        "compute chamber all reduce sum v_chamber_mass v_in_chamber\n"
        "compute ke all ke\ncompute erot all erotate/sphere\n"
@@ -141,25 +135,25 @@ std::string manifest(const RunParts& p, const std::filesystem::path& bed) {
   std::string s = "# dosator export-liggghts-run manifest 1 (key value), read by import-liggghts-trace\n";
   const auto put = [&s](const std::string& k, const std::string& v) { s += k + " " + v + "\n"; };
   put("model", std::string(to_string(p.c.model)));
-  put("dt", g17(p.c.dt));
+  put("dt", deck_number(p.c.dt));
   put("steps", std::to_string(p.steps));
   put("output_every", std::to_string(p.c.output_every));
-  put("bed_height", g17(p.bed.bed_height));
-  put("gap", g17(p.c.gap));
-  put("z0", g17(p.motion.z0));
-  put("machine_speed", g17(p.c.machine_speed));
-  put("inner_diameter", g17(p.tube.inner_diameter));
-  put("chamber_length", g17(p.tube.chamber_length));
-  put("wall_thickness", g17(p.tube.wall_thickness));
-  put("theta", g17(p.motion.theta));
-  put("v_hat", g17(p.motion.v_hat));
-  put("omega", g17(p.motion.omega));
-  put("particle_density", g17(p.bed.density));
+  put("bed_height", deck_number(p.bed.bed_height));
+  put("gap", deck_number(p.c.gap));
+  put("z0", deck_number(p.motion.z0));
+  put("machine_speed", deck_number(p.c.machine_speed));
+  put("inner_diameter", deck_number(p.tube.inner_diameter));
+  put("chamber_length", deck_number(p.tube.chamber_length));
+  put("wall_thickness", deck_number(p.tube.wall_thickness));
+  put("theta", deck_number(p.motion.theta));
+  put("v_hat", deck_number(p.motion.v_hat));
+  put("omega", deck_number(p.motion.omega));
+  put("particle_density", deck_number(p.bed.density));
   put("particles", std::to_string(p.bed.state.particles.size()));
-  put("box_x", g17(p.bed.box_x));
-  put("box_y", g17(p.bed.box_y));
+  put("box_x", deck_number(p.bed.box_x));
+  put("box_y", deck_number(p.bed.box_y));
   put("mesh_sides", std::to_string(p.meshes.sides));
-  put("mesh_area_error", g17(p.meshes.area_error));
+  put("mesh_area_error", deck_number(p.meshes.area_error));
   put("bed_digest", file_digest(bed).hex());
   put("bed", std::filesystem::absolute(bed).string());
   return s;
@@ -199,7 +193,7 @@ LiggghtsRunExport export_liggghts_run(const DoseConfig& c, const std::filesystem
   p.steps = static_cast<long>(std::ceil((p.motion.duration() + c.settle_after) / c.dt - 1e-9)); // as run_dose
   p.materials.notes.push_back(
       "tube: 4 meshes, polygons of " + std::to_string(p.meshes.sides) +
-      " sides inscribed in the circles (area error " + g17(p.meshes.area_error) +
+      " sides inscribed in the circles (area error " + deck_number(p.meshes.area_error) +
       "); no separate edge slots: LIGGGHTS handles facet edges inside each mesh, so the "
       "rim-edge forces are part of the rim and wall forces (no edge_force_z column)");
   p.materials.notes.push_back(

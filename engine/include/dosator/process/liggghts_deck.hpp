@@ -19,6 +19,9 @@ inline constexpr int liggghts_particle_type = 1, liggghts_floor_type = 2, ligggh
 
 // Relative cross-section area error of a regular polygon of `sides` inscribed in its circle:
 // 1 - sin(2 pi/N) / (2 pi/N) (area N/2 r^2 sin(2 pi/N) against pi r^2).
+// A real as deck text: %.17g, which LIGGGHTS reads back as the same double.
+std::string deck_number(double v);
+
 double polygon_area_error(int sides);
 // The fewest sides (>= 3) whose area error is below max_error (> 0).
 int polygon_sides(double max_error);
