@@ -18,17 +18,24 @@ const std::set<std::string> state_reserved{"format", "format_version", "time", "
 
 // ---- writing ----------------------------------------------------------------------------------------------
 
+// One column at a time, so that the temporary beside the histories is one column (a Vec3 per entry), not
+// all three: a state is written while the simulation holds its own copy, at the run's memory peak.
 void write_history(const h5::Group& g, const std::vector<ContactHistory>& h) {
-  std::vector<Vec3> spring(h.size());
-  std::vector<double> delta_max(h.size());
-  std::vector<std::uint8_t> sliding(h.size());
-  for (std::size_t k = 0; k < h.size(); ++k) {
-    spring[k] = h[k].spring;
-    delta_max[k] = h[k].delta_max;
-    sliding[k] = h[k].sliding;
+  {
+    std::vector<Vec3> spring(h.size());
+    for (std::size_t k = 0; k < h.size(); ++k)
+      spring[k] = h[k].spring;
+    g.write("spring", spring);
   }
-  g.write("spring", spring);
-  g.write("delta_max", delta_max);
+  {
+    std::vector<double> delta_max(h.size());
+    for (std::size_t k = 0; k < h.size(); ++k)
+      delta_max[k] = h[k].delta_max;
+    g.write("delta_max", delta_max);
+  }
+  std::vector<std::uint8_t> sliding(h.size());
+  for (std::size_t k = 0; k < h.size(); ++k)
+    sliding[k] = h[k].sliding;
   g.write("sliding", sliding);
 }
 
@@ -65,19 +72,30 @@ void write_wall_history(const h5::File& f, const std::vector<std::vector<Contact
 
 // ---- reading ----------------------------------------------------------------------------------------------
 
+// Column by column into the histories, each column freed before the next is read (as write_history).
 std::vector<ContactHistory> read_history(const h5::Group& g) {
-  const std::vector<Vec3> spring = g.open_dataset("spring").read_vec3();
-  const std::vector<double> delta_max = g.open_dataset("delta_max").read_double();
-  const std::vector<std::uint8_t> sliding = g.open_dataset("sliding").read_uint8();
-  if (delta_max.size() != spring.size() || sliding.size() != spring.size())
-    g.fail("spring, delta_max and sliding have " + std::to_string(spring.size()) + ", " +
-           std::to_string(delta_max.size()) + " and " + std::to_string(sliding.size()) + " entries");
-  std::vector<ContactHistory> h(spring.size());
-  for (std::size_t k = 0; k < h.size(); ++k) {
-    h[k].spring = spring[k];
-    h[k].delta_max = delta_max[k];
-    h[k].sliding = sliding[k];
+  std::vector<ContactHistory> h;
+  auto check_length = [&](const char* name, std::size_t n) {
+    if (n != h.size())
+      g.fail(std::string(name) + " has " + std::to_string(n) + " entries, spring has " +
+             std::to_string(h.size()));
+  };
+  {
+    const std::vector<Vec3> spring = g.open_dataset("spring").read_vec3();
+    h.resize(spring.size());
+    for (std::size_t k = 0; k < h.size(); ++k)
+      h[k].spring = spring[k];
   }
+  {
+    const std::vector<double> delta_max = g.open_dataset("delta_max").read_double();
+    check_length("delta_max", delta_max.size());
+    for (std::size_t k = 0; k < h.size(); ++k)
+      h[k].delta_max = delta_max[k];
+  }
+  const std::vector<std::uint8_t> sliding = g.open_dataset("sliding").read_uint8();
+  check_length("sliding", sliding.size());
+  for (std::size_t k = 0; k < h.size(); ++k)
+    h[k].sliding = sliding[k];
   return h;
 }
 

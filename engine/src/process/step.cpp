@@ -67,17 +67,20 @@ Simulation step_simulation(const StepConfig& c, BedFile& bed) {
   return sim;
 }
 
-} // namespace
+// The simulation's state taken out of it for writing, without a second copy of the particle arrays (the
+// largest part): they are moved, the list and wall histories copied (Simulation has no move-out of those).
+// `sim` is spent afterwards.
+Simulation::State take_state(Simulation& sim) {
+  Particles particles = std::move(sim.particles());
+  Simulation::State s = sim.state();
+  s.particles = std::move(particles);
+  return s;
+}
 
-StepResult step_bed(const StepConfig& c, const std::filesystem::path& bed_path,
-                    const std::filesystem::path& out) {
-  if (c.steps < 0) throw InputError("step: --steps must be >= 0");
-  require_positive(c.dt, "step", "dt");
-  BedFile bed = read_bed_file(bed_path);
-  if (bed.state.particles.size() == 0) throw InputError(bed_path.string() + ": the bed has no particles");
-
-  StepResult r;
-  r.bed_model = bed.model.value_or("");
+// Steps the bed's simulation; returns the advanced state when `keep` and not interrupted (else an empty one).
+// The simulation lives only in here, so it is gone before the caller writes the file (whose image is as
+// large again as the state).
+Simulation::State run_steps(const StepConfig& c, BedFile& bed, bool keep, StepResult& r) {
   Simulation sim = step_simulation(c, bed);
   r.particles = sim.particles().size();
   r.threads = omp_get_max_threads();
@@ -96,9 +99,22 @@ StepResult step_bed(const StepConfig& c, const std::filesystem::path& bed_path,
   r.after = counts(sim);
   r.particle_steps_per_second =
       r.seconds > 0 ? static_cast<double>(r.particles) * static_cast<double>(r.steps) / r.seconds : 0.0;
+  return keep && !r.interrupted ? take_state(sim) : Simulation::State{};
+}
 
+} // namespace
+
+StepResult step_bed(const StepConfig& c, const std::filesystem::path& bed_path,
+                    const std::filesystem::path& out) {
+  if (c.steps < 0) throw InputError("step: --steps must be >= 0");
+  require_positive(c.dt, "step", "dt");
+  BedFile bed = read_bed_file(bed_path);
+  if (bed.state.particles.size() == 0) throw InputError(bed_path.string() + ": the bed has no particles");
+
+  StepResult r;
+  r.bed_model = bed.model.value_or("");
+  bed.state = run_steps(c, bed, !out.empty(), r);
   if (!out.empty() && !r.interrupted) {
-    bed.state = sim.state();
     bed.model = std::string(to_string(c.model));
     bed.stepped_from = std::filesystem::absolute(bed_path).string();
     if (!c.toml_text.empty()) bed.step_overrides = c.toml_text;
