@@ -16,10 +16,16 @@ for out in "" "--out stepped.h5"; do
     fail "step $out: exit $? ($(tail -1 step.log))"
   n=$(sed -n 's/^step: \([0-9]*\) particles.*/\1/p' step.log)
   line=$(grep '^peak memory: ' step.log)
-  [ -n "$n" ] && [ -n "$line" ] || { fail "step $out: no particle count or no peak memory line"; continue; }
+  if [ -z "$n" ] || [ -z "$line" ]; then
+    fail "step $out: no particle count or no peak memory line"
+    continue
+  fi
   mb=$(sed -n 's/^peak memory: \([0-9.]*\) MB (\([0-9]*\) B per particle)$/\1/p' <<< "$line")
   per=$(sed -n 's/^peak memory: \([0-9.]*\) MB (\([0-9]*\) B per particle)$/\2/p' <<< "$line")
-  [ -n "$mb" ] && [ -n "$per" ] || { fail "step $out: malformed line '$line'"; continue; }
+  if [ -z "$mb" ] || [ -z "$per" ]; then
+    fail "step $out: malformed line '$line'"
+    continue
+  fi
   # X is rounded to 0.05 MB and Y to 0.5 B: |X 1e6 - Y N| <= 0.05e6 + 0.5 N.
   awk -v mb="$mb" -v per="$per" -v n="$n" 'BEGIN {
         d = mb * 1e6 - per * n; if (d < 0) d = -d
