@@ -39,34 +39,53 @@ void write_history(const h5::Group& g, const std::vector<ContactHistory>& h) {
   g.write("sliding", sliding);
 }
 
-void write_particles(const h5::File& f, const Particles& p) {
+// The writers below take the state as const (write_state(const State&)) or as their own
+// (write_state(State&&)): then each array is freed as soon as it is in the file, so that the state and the
+// file's image (about as large) are not both whole in memory at once.
+template <class T>
+void release(const std::vector<T>&) {}
+template <class T>
+void release(std::vector<T>& v) {
+  std::vector<T>().swap(v);
+}
+
+template <class P>
+void write_particles(const h5::File& f, P& p) {
   h5::Group g = f.create_group("particles");
   g.set_uint64_attribute("count", p.size());
   g.set_uint64_attribute("next_id", p.next_id);
-  p.for_each_field([&](const char* name, const char* unit, const auto& values) {
+  p.for_each_field([&](const char* name, const char* unit, auto& values) {
     h5::Dataset d = g.write(name, values);
     if (*unit != '\0') d.set_string_attribute("units", unit);
+    release(values);
   });
 }
 
-void write_neighbour_list(const h5::File& f, const NeighbourList& l) {
+template <class L>
+void write_neighbour_list(const h5::File& f, L& l) {
   h5::Group g = f.create_group("neighbour_list");
   g.set_double_attribute("skin", l.skin);
   g.set_int64_attribute("builds", static_cast<std::int64_t>(l.builds));
   g.write("row_start", l.row_start);
+  release(l.row_start);
   g.write("partner", l.partner);
+  release(l.partner);
   g.write("slab_start", l.slab_start);
   g.write("position_at_build", l.position_at_build).set_string_attribute("units", "m");
+  release(l.position_at_build);
   h5::Group h = g.create_group("history");
   write_history(h, l.history);
+  release(l.history);
 }
 
-void write_wall_history(const h5::File& f, const std::vector<std::vector<ContactHistory>>& wall_history) {
+template <class W>
+void write_wall_history(const h5::File& f, W& wall_history) {
   h5::Group g = f.create_group("wall_history");
   g.set_int64_attribute("slots", static_cast<std::int64_t>(wall_history.size()));
   for (std::size_t w = 0; w < wall_history.size(); ++w) {
     h5::Group slot = g.create_group("slot_" + std::to_string(w));
     write_history(slot, wall_history[w]);
+    release(wall_history[w]);
   }
 }
 
@@ -200,11 +219,10 @@ void validate_state(const Simulation::State& s, const std::string& file) {
   if (s.steps < 0) fail("negative step count");
 }
 
-} // namespace
-
-void write_state(const std::filesystem::path& path, const Simulation::State& s,
-                 const std::map<std::string, std::string>& text_attributes,
-                 const std::map<std::string, double>& number_attributes, const StateFileExtra& extra) {
+template <class S>
+void write_state_file(const std::filesystem::path& path, S& s,
+                      const std::map<std::string, std::string>& text_attributes,
+                      const std::map<std::string, double>& number_attributes, const StateFileExtra& extra) {
   detail::check_attribute_names(text_attributes, number_attributes, state_reserved, path);
   write_hdf5_atomically(path, [&](h5::File& f) {
     detail::write_root_attributes(f, "dosator-state", state_format_version, text_attributes,
@@ -216,6 +234,21 @@ void write_state(const std::filesystem::path& path, const Simulation::State& s,
     write_wall_history(f, s.wall_history);
     if (extra) extra(f);
   });
+}
+
+} // namespace
+
+void write_state(const std::filesystem::path& path, const Simulation::State& s,
+                 const std::map<std::string, std::string>& text_attributes,
+                 const std::map<std::string, double>& number_attributes, const StateFileExtra& extra) {
+  write_state_file(path, s, text_attributes, number_attributes, extra);
+}
+
+void write_state(const std::filesystem::path& path, Simulation::State&& s,
+                 const std::map<std::string, std::string>& text_attributes,
+                 const std::map<std::string, double>& number_attributes, const StateFileExtra& extra) {
+  Simulation::State own = std::move(s); // consumed, whatever happens
+  write_state_file(path, own, text_attributes, number_attributes, extra);
 }
 
 Simulation::State read_state(const std::filesystem::path& path, std::map<std::string, std::string>* text_out,

@@ -110,8 +110,15 @@ ParticleLimits bed_particle_limits(const BedFile& bed, bool as_stored) {
   return l;
 }
 
-void write_bed_file(const std::filesystem::path& path, const BedFile& b) {
-  check_one_wall(path, b.state);
+namespace {
+
+// The bed's root attributes as read_bed_file reads them.
+struct BedAttributes {
+  std::map<std::string, std::string> text;
+  std::map<std::string, double> numbers;
+};
+
+BedAttributes bed_attributes(const BedFile& b) {
   std::map<std::string, std::string> text = b.other_text;
   std::map<std::string, double> numbers = b.other_numbers;
   text.erase("program_version"); // this program writes the file
@@ -130,7 +137,21 @@ void write_bed_file(const std::filesystem::path& path, const BedFile& b) {
   put(numbers, "bulk_density", b.bulk_density);
   put(numbers, "solid_fraction", b.solid_fraction);
   put(numbers, "dt", b.dt);
-  write_state(path, b.state, text, numbers);
+  return {std::move(text), std::move(numbers)};
+}
+
+} // namespace
+
+void write_bed_file(const std::filesystem::path& path, const BedFile& b) {
+  check_one_wall(path, b.state);
+  const BedAttributes a = bed_attributes(b);
+  write_state(path, b.state, a.text, a.numbers);
+}
+
+void write_bed_file(const std::filesystem::path& path, BedFile&& b) {
+  check_one_wall(path, b.state);
+  const BedAttributes a = bed_attributes(b);
+  write_state(path, std::move(b.state), a.text, a.numbers);
 }
 
 BedFile make_bed_file(const BedConfig& c, const BedReport& report, Simulation::State state) {

@@ -119,7 +119,7 @@ StepResult step_bed(const StepConfig& c, const std::filesystem::path& bed_path,
     bed.stepped_from = std::filesystem::absolute(bed_path).string();
     if (!c.toml_text.empty()) bed.step_overrides = c.toml_text;
     bed.dt = c.dt;
-    write_bed_file(out, bed);
+    write_bed_file(out, std::move(bed)); // freed as written: not beside the file's image
   }
   return r;
 }

@@ -28,6 +28,12 @@ void write_state(const std::filesystem::path& path, const Simulation::State& s,
                  const std::map<std::string, std::string>& text_attributes = {},
                  const std::map<std::string, double>& number_attributes = {},
                  const StateFileExtra& extra = {});
+// The same from a state the caller gives up: each array is freed once it is in the file (the state and the
+// file's image are not both whole in memory). `s` is left empty, also when writing fails.
+void write_state(const std::filesystem::path& path, Simulation::State&& s,
+                 const std::map<std::string, std::string>& text_attributes = {},
+                 const std::map<std::string, double>& number_attributes = {},
+                 const StateFileExtra& extra = {});
 // Throws InputError naming the file if it is missing, not HDF5, not a dosator state file, or inconsistent
 // (array lengths, CSR indices). The attributes other than the reserved ones go to *_out when given; `extra`
 // (when given) reads the caller's groups from the open file.

@@ -59,6 +59,9 @@ ParticleLimits bed_particle_limits(const BedFile& bed, bool as_stored);
 
 // Writes the bed atomically (write_state); the attribute names and values as read_bed_file reads them.
 void write_bed_file(const std::filesystem::path& path, const BedFile& bed);
+// The same from a bed the caller gives up: its state is freed array by array as it is written (write_state
+// of a State&&) and left empty.
+void write_bed_file(const std::filesystem::path& path, BedFile&& bed);
 
 // What `dosator bed` stores: the configuration, model, box, height, density, seed, settling velocity and
 // dt of `c`, the bulk density and solid fraction of `report`, kind = "bed".
