@@ -562,6 +562,12 @@ Simulation::State Simulation::state() const {
   return State{particles_, list_, wall_history_, time_, steps_};
 }
 
+Simulation::State Simulation::take_state() && {
+  prepared_ = false; // restore() prepares again
+  pair_gather_.current = false;
+  return State{std::move(particles_), std::move(list_), std::move(wall_history_), time_, steps_};
+}
+
 void Simulation::restore(State s) {
   if (!prepared_) prepare();
   if (s.wall_history.size() != wall_history_.size())

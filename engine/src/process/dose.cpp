@@ -259,6 +259,8 @@ void DoseRun::resume() {
   // The seal guards the bytes; this guards the meaning (particles move in a dose: no bed-height limit).
   check_particles(p.state.particles, bed_particle_limits(bed_, false), checkpoint_.file.string());
   sim_.restore(std::move(p.state));
+  bed_.state =
+      Simulation::State{}; // the checkpoint's state replaces the bed's; only its attributes are used on
   recorder_.restore(p.partial, checkpoint_.file);
   if (auto w = p.partial.number_attributes.find("wall_seconds"); w != p.partial.number_attributes.end())
     wall_before_ = w->second;

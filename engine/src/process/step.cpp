@@ -67,16 +67,6 @@ Simulation step_simulation(const StepConfig& c, BedFile& bed) {
   return sim;
 }
 
-// The simulation's state taken out of it for writing, without a second copy of the particle arrays (the
-// largest part): they are moved, the list and wall histories copied (Simulation has no move-out of those).
-// `sim` is spent afterwards.
-Simulation::State take_state(Simulation& sim) {
-  Particles particles = std::move(sim.particles());
-  Simulation::State s = sim.state();
-  s.particles = std::move(particles);
-  return s;
-}
-
 // Steps the bed's simulation; returns the advanced state when `keep` and not interrupted (else an empty one).
 // The simulation lives only in here, so it is gone before the caller writes the file (whose image is as
 // large again as the state).
@@ -100,7 +90,7 @@ Simulation::State run_steps(const StepConfig& c, BedFile& bed, bool keep, StepRe
   r.after = counts(sim);
   r.particle_steps_per_second =
       r.seconds > 0 ? static_cast<double>(r.particles) * static_cast<double>(r.steps) / r.seconds : 0.0;
-  return keep && !r.interrupted ? take_state(sim) : Simulation::State{};
+  return keep && !r.interrupted ? std::move(sim).take_state() : Simulation::State{};
 }
 
 } // namespace

@@ -96,6 +96,9 @@ public:
     long steps = 0;
   };
   State state() const;
+  // The state moved out, without a copy (for writing it at the end); the simulation is empty afterwards and
+  // must be restored before it steps again.
+  State take_state() &&;
   void restore(State s);
   // Re-evaluates the forces of the current state without advancing time or the springs (after changing
   // settings that enter the forces, e.g. switching the settling drag off or adding a wall).
