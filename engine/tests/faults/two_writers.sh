@@ -32,11 +32,9 @@ cmp -s alone.csv run.csv || fail "the first run's trace is not the undisturbed o
 echo "second writer: $(cat second.log)"
 
 # A killed run leaves its lock file, but no lock: the next run takes it over.
-"$DOSATOR" dose run.toml --bed bed.h5 --out killed.h5 --quiet "${SET[@]}" 2>/dev/null &
-pid=$!
-wait_for_file killed.h5.checkpoint.h5
-kill -KILL "$pid"
-wait "$pid" 2>/dev/null
+# (killed by the test hook at its 2nd checkpoint: a fixed point, however fast the machine runs the dose)
+DOSATOR_TEST_KILL_AT=checkpoint-written:2 "$DOSATOR" dose run.toml --bed bed.h5 --out killed.h5 --quiet "${SET[@]}" 2>/dev/null
+[ $? -eq 137 ] || fail "the run to kill was not killed at its 2nd checkpoint"
 [ -e killed.h5.lock ] || fail "no lock file left by the killed run (the test expects one)"
 "$DOSATOR" dose run.toml --bed bed.h5 --out killed.h5 --quiet || fail "a stale lock file blocked the next run"
 [ ! -e killed.h5.lock ] || fail "the lock file is left after a clean end"
