@@ -16,6 +16,10 @@ foreach(object IN LISTS OBJECTS)
     endif()
     string(STRIP "${symbols}" symbols)
     string(REPLACE "\n" ";" symbols "${symbols}")
+    # DW.ref.__gxx_personality_v0: a weak pointer to the C++ runtime's exception personality routine that GCC
+    # emits beside unwind tables (the sanitizer build has it): data naming a libstdc++ function, the same in
+    # every unit, never code of this unit's instruction set.
+    list(FILTER symbols EXCLUDE REGEX " DW\\.ref\\.__gxx_personality_v0$")
     list(LENGTH symbols count)
     if(NOT count EQUAL 1)
       message(FATAL_ERROR "${object}: ${count} external symbols, expected one:\n${symbols}")

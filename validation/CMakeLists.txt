@@ -76,4 +76,5 @@ set_tests_properties(validation.study_small PROPERTIES LABELS validation TIMEOUT
 add_test(NAME validation.compare_ci_references
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/compare_ci_references.sh $<TARGET_FILE:dosator>
                  ${CMAKE_CURRENT_BINARY_DIR}/compare-ci)
-set_tests_properties(validation.compare_ci_references PROPERTIES LABELS unit TIMEOUT 120)
+# label validation, not unit: it runs the program, which the sanitizer build of ci/test.sh does not build
+set_tests_properties(validation.compare_ci_references PROPERTIES LABELS validation TIMEOUT 120)
