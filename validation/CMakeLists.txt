@@ -58,6 +58,11 @@ if(DOSATOR_CI_REFERENCES)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/plan_resumed.sh $<TARGET_FILE:dosator>
                    ${CMAKE_CURRENT_BINARY_DIR}/ci-plan-resumed)
   set_tests_properties(validation.plan_resumed PROPERTIES LABELS validation TIMEOUT 600)
+  # The trace store: a finished trace is kept, stands for its run on a new work folder, and not when stale.
+  add_test(NAME validation.trace_store
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/trace_store.sh $<TARGET_FILE:dosator>
+                   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/trace-store)
+  set_tests_properties(validation.trace_store PROPERTIES LABELS validation TIMEOUT 600)
 endif()
 
 # `dosator calibrate` end to end on a small study (validation/calibration/ci_luding_bed.toml, 6 small beds).

@@ -188,6 +188,11 @@ def suite(name, scale, models, rows):
              ('reference = "../../reference/%s"' % name) if scale != "full" else
              "# no reference: the full suite writes the Table 4 report (validation/report/README.md)",
              "reuse = %s   # reuse finished beds and traces in the work folder (--fresh overrides)" % fmt(s["reuse"]),
+             ] + ([] if scale != "full" else [
+             "# finished traces are kept here (committed, 0.1-0.3 MB each), so the report fills up across",
+             "# machines and sessions; beds are not (20-60 MB): validation/README.md, 'The trace store'",
+             'store = "../../report/traces"',
+             ]) + [
              "",
              "# Comparison with the reference: a sample passes if |new - ref| <= abs + rel * max(|new|, |ref|).",
              "# 0 / 0 = bitwise: the engine is deterministic for any thread count (README.md), and DEM is chaotic,",

@@ -9,6 +9,7 @@
 #include "report_files.hpp"
 #include "tasks.hpp"
 #include "text.hpp"
+#include "trace_store.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -57,27 +58,6 @@ std::string report_table(const std::vector<ReportRow>& rows) {
 
 namespace {
 
-struct BedInfo {
-  bool have = false;
-  std::size_t particles = 0;
-  double bulk_density = 0, solid_fraction = 0, height = 0, settling_velocity = 0, box_x = 0, box_y = 0;
-};
-
-BedInfo bed_info(const fs::path& bed) {
-  BedInfo b;
-  if (!fs::exists(bed)) return b;
-  const BedFile f = read_bed_file(bed); // a file that is not a bed is refused, naming the attribute
-  b.have = true;
-  b.particles = f.state.particles.size();
-  b.bulk_density = f.bulk_density.value_or(0);
-  b.solid_fraction = f.solid_fraction.value_or(0);
-  b.height = f.bed_height;
-  b.settling_velocity = f.settling_velocity.value_or(0);
-  b.box_x = f.box_x;
-  b.box_y = f.box_y;
-  return b;
-}
-
 // What the report gathers from the finished traces, row by row of Table 4.
 struct ReportContents {
   std::vector<ReportRow> rows;
@@ -113,8 +93,8 @@ void add_row(const Suite& suite, const Table4Row& t, const fs::path& work, Repor
   std::vector<fs::path> plots;
   for (const RunEntry& e : suite.runs) {
     if (e.table4_run != t.run) continue;
-    const fs::path trace = work / "traces" / (e.name + ".h5");
-    if (!complete_trace(trace)) continue;
+    const fs::path trace = finished_trace(suite, e, work);
+    if (trace.empty()) continue;
     const Trace tr = read_trace(trace);
     const std::vector<double>& m = tr.column("mass");
     if (m.empty()) continue;
@@ -161,13 +141,22 @@ std::string plots_markdown(const ReportContents& c, const fs::path& program, con
   return plots_md.str();
 }
 
+// The store as the README names it: relative to the report when it lies below it (the committed layout),
+// else its absolute path.
+std::string store_name(const Suite& suite, const fs::path& report_dir) {
+  const fs::path rel = suite.store_dir.lexically_relative(fs::absolute(report_dir).lexically_normal());
+  return !rel.empty() && *rel.begin() != ".." ? rel.string() : suite.store_dir.string();
+}
+
 void write_readme(const fs::path& file, const Suite& suite, const fs::path& work, const std::string& table,
                   const ReportContents& c, const std::string& plots_md) {
   write_file_atomically(file, [&](std::ostream& out) {
     out << "# Validation report: suite " << suite.name << "\n\n"
         << "Written by `dosator validate --suite " << suite.name << "` (dosator " << version
-        << ") from the traces in `" << work.string()
-        << "`. Thesis Table 4 (`validation/table4-validation.csv`); gap z_e = 0.6 mm in all runs; "
+        << ") from the traces in `" << work.string() << "`"
+        << (suite.store_dir.empty() ? std::string()
+                                    : " and its trace store `" + store_name(suite, file.parent_path()) + "`")
+        << ". Thesis Table 4 (`validation/table4-validation.csv`); gap z_e = 0.6 mm in all runs; "
         << "this engine's mass is the chamber mass at the end of the withdrawal (last trace sample); "
            "deviation = "
         << "100 (m - m_exp) / m_exp. Runs not yet simulated show `-`; the mean |dev| is over the rows with a "
@@ -195,8 +184,7 @@ std::string bed_table(const Suite& suite, const std::vector<std::string>& names,
   o << "| bed | box [mm] | h [mm] | v_set [m/s] | particles | bulk density [kg/m^3] | solid fraction |\n"
        "|---|---:|---:|---:|---:|---:|---:|\n";
   for (const std::string& n : names) {
-    (void)suite.bed(n);
-    const BedInfo b = bed_info(bed_dir / (n + ".h5"));
+    const BedInfo b = bed_info(suite, suite.bed(n), bed_dir / (n + ".h5"));
     if (!b.have) {
       o << "| " << n << " | - | - | - | - | - | - |\n";
       continue;

@@ -108,6 +108,13 @@ Suite load_suite(const fs::path& manifest) {
   s.table4 = (dir / r.string("table4", true)).lexically_normal();
   const std::string ref = r.string("reference", false);
   if (!ref.empty()) s.reference_dir = (dir / ref).lexically_normal();
+  const std::string store = r.string("store", false);
+  if (!store.empty()) s.store_dir = (dir / store).lexically_normal();
+  // A gate recomputes every run and compares it with its reference; a stored trace would stand in for the
+  // computation the gate exists to check.
+  if (!ref.empty() && !store.empty())
+    throw InputError(where +
+                     ": \"reference\" and \"store\" exclude each other (a gated suite computes every run)");
   s.reuse = r.boolean("reuse", false);
   r.skip("tolerance");
   if (const toml::node* t = root.get("tolerance")) s.tolerance = read_tolerance(*t, where);

@@ -13,6 +13,7 @@
 #include "report_files.hpp"
 #include "tasks.hpp"
 #include "text.hpp"
+#include "trace_store.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -106,14 +107,28 @@ std::vector<Task> plan_tasks(const Suite& suite, const std::vector<RunEntry>& ru
   return tasks;
 }
 
-// Particle-steps per second per thread that the plan's time estimate assumes: thesis-scale dosing runs at
-// 2 threads on the development machine (validation/report/README.md, wall times of runs 1 and 8), scaled by
-// the SIMD pair loop's measured gain (bench/RESULTS.md, "quiet A/B before merging"). Rough: a bed, a
-// loaded machine or another CPU differs.
-constexpr double planning_rate_per_thread = 6.0e6;
+// The runs the store answers (trace_store.hpp): reuse on, and a stored trace of the configuration the run
+// would have; they need neither a bed nor a task. The rest are returned to be planned.
+std::vector<RunEntry> runs_to_compute(const Suite& suite, const std::vector<RunEntry>& runs,
+                                      const ValidateOptions& o, const Settings& s,
+                                      std::vector<std::string>& stored) {
+  std::vector<RunEntry> rest;
+  for (const RunEntry& e : runs) {
+    if (s.reuse && !stored_trace(suite, e, configuration_text(e.config, o.sets)).empty())
+      stored.push_back(e.name);
+    else
+      rest.push_back(e);
+  }
+  return rest;
+}
+
+// Particle-steps per second per thread that the plan's time estimate assumes: thesis-scale run 8 at 2
+// threads on the development machine, alone, 20.1 M particle-steps/s (bench/RESULTS.md, "Against the
+// targets, session 9"). Rough: a bed, a loaded machine or another CPU differs.
+constexpr double planning_rate_per_thread = 1.0e7;
 
 void print_plan(const Suite& suite, const std::vector<RunEntry>& runs, const std::vector<Task>& tasks,
-                const ValidateOptions& o, const Settings& s) {
+                const ValidateOptions& o, const Settings& s, const std::vector<std::string>& stored) {
   double all_cost = 0, remaining = 0;
   for (const RunEntry& e : runs)
     all_cost += e.estimated_cost();
@@ -128,9 +143,14 @@ void print_plan(const Suite& suite, const std::vector<RunEntry>& runs, const std
               suite.name.c_str(), suite.file.c_str(), runs.size(), o.jobs, s.threads, s.work.c_str());
   const double rate =
       planning_rate_per_thread * s.threads * std::min<double>(o.jobs, static_cast<double>(runs.size()));
-  std::printf("  estimated %.3g particle-steps to compute of %.3g in all (%d run(s) done, %d resumed), about "
-              "%.1f min at %.2g particle-steps/s per thread\n",
-              remaining, all_cost, reused, resumed, remaining / rate / 60, planning_rate_per_thread);
+  std::printf(
+      "  estimated %.3g particle-steps to compute of %.3g in all (%d run(s) done, %d resumed)%s, about "
+      "%.1f min at %.2g particle-steps/s per thread\n",
+      remaining, all_cost, reused, resumed,
+      stored.empty() ? "" : strprintf(", %zu in the trace store", stored.size()).c_str(),
+      remaining / rate / 60, planning_rate_per_thread);
+  for (const std::string& name : stored)
+    std::printf("  stored %s\n", (suite.store_dir / (name + ".h5")).c_str());
   for (const Task& t : tasks) {
     if (t.state == TaskState::reused) std::printf("  reusing %s\n", t.output.c_str());
     if (t.resumed_at_step > 0)
@@ -165,6 +185,20 @@ void print_beds(const Suite& suite, const std::vector<Task>& tasks, const Settin
   for (const Task& t : tasks)
     if (t.is_bed) bed_names.push_back(t.name);
   std::printf("\nbeds:\n%s", bed_table(suite, bed_names, s.work / "beds").c_str());
+}
+
+// Copies each finished run's trace (computed now or reused from the work folder) into the suite's store
+// when it holds none of this configuration (trace_store.hpp); a run with --set is not the suite's run and
+// is not stored.
+void store_finished(const Suite& suite, const std::vector<RunEntry>& runs, const std::vector<Task>& tasks) {
+  if (suite.store_dir.empty()) return;
+  for (const Task& t : tasks) {
+    if (t.is_bed || (t.state != TaskState::done && t.state != TaskState::reused)) continue;
+    const auto e =
+        std::find_if(runs.begin(), runs.end(), [&](const RunEntry& r) { return r.name == t.name; });
+    if (e != runs.end() && store_trace(suite, *e, t.output, tasks[t.dependency].output))
+      std::printf("stored %s\n", (suite.store_dir / (t.name + ".h5")).c_str());
+  }
 }
 
 // A reference is the trace without the machine-specific path of the bed (kept as the bed's name).
@@ -240,8 +274,9 @@ int run_validation(const ValidateOptions& o) {
   const Settings s = settle(suite, o);
   if (o.ensemble > 0)
     return run_ensemble(suite, runs, o, EnsembleSettings{s.work, s.program, s.threads, !o.fresh});
-  std::vector<Task> tasks = plan_tasks(suite, runs, o, s);
-  print_plan(suite, runs, tasks, o, s);
+  std::vector<std::string> stored;
+  std::vector<Task> tasks = plan_tasks(suite, runs_to_compute(suite, runs, o, s, stored), o, s);
+  print_plan(suite, runs, tasks, o, s, stored);
   if (o.dry_run) {
     print_commands(tasks);
     return 0;
@@ -257,6 +292,7 @@ int run_validation(const ValidateOptions& o) {
     return 130;
   }
   int failures = count_failed(tasks);
+  store_finished(suite, runs, tasks);
   print_beds(suite, tasks, s);
   if (!suite.reference_dir.empty()) failures += check_references(suite, tasks, o, s.tolerance);
   if ((o.write_report || suite.reference_dir.empty()) && !o.update_reference)

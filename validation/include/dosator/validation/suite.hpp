@@ -27,6 +27,8 @@ struct RunEntry {
 struct Suite {
   std::string name, description;
   std::filesystem::path file, table4, reference_dir; // absolute
+  // Where finished traces are kept beyond the work folder (key `store`; empty = none): trace_store.hpp.
+  std::filesystem::path store_dir;
   bool reuse = false;
   Tolerance tolerance;
   std::vector<BedEntry> beds;

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# The trace store (validation/README.md, "The trace store"; issue 17: the report fills up across machines that
+# keep nothing between sessions). A suite of ci run 1 (~10 s) with `store = "store"`:
+#  1. validate computes the run and copies its trace, byte for byte, into the store, with its bed's summary;
+#  2. with the work folder gone (a new machine), the dry run counts the run as stored and plans no bed and no
+#     dose; validate --write-report then writes the run's row from the stored trace: 2.39 mg, -60.22 % (the
+#     final mass of validation/reference/ci/run01_luding.h5, which validation.ci holds bitwise), and the bed
+#     table's row from the summary (5 x 5 mm box, bulk density as the bed had it);
+#  3. a stored trace of another configuration (a changed run file) does not stand for the run: planned again;
+#  4. a manifest with both a reference and a store is refused (exit 2, naming both keys).
+# Usage: trace_store.sh DOSATOR VALIDATION_DIR WORK
+set -uo pipefail
+dosator=$1
+vdir=$(cd "$2" && pwd)
+top=$3
+rm -rf "$top"
+mkdir -p "$top"
+fail() { echo "trace_store: $*" >&2; exit 1; }
+cp "$vdir/runs/ci/bed_luding_h5.toml" "$vdir/runs/ci/run01_luding.toml" "$top/"
+manifest() { # extra lines
+  cat >"$top/suite.toml" <<TOML
+suite = "store-test"
+description = "ci run 1 with a trace store"
+table4 = "$vdir/table4-validation.csv"
+reuse = true
+$1
+[[bed]]
+name = "bed_luding_h5"
+config = "bed_luding_h5.toml"
+[[run]]
+name = "run01_luding"
+table4_run = 1
+model = "luding"
+bed = "bed_luding_h5"
+config = "run01_luding.toml"
+estimated_particles = 532
+estimated_steps = 69066
+TOML
+}
+manifest 'store = "store"'
+args=(validate --manifest "$top/suite.toml" --jobs 1 --threads 1 --write-report --report "$top/report")
+
+# 1. computed and stored
+"$dosator" "${args[@]}" --work "$top/work1" >"$top/first.log" 2>&1 || { cat "$top/first.log"; fail "the first validate failed"; }
+grep -q "^stored $top/store/run01_luding.h5" "$top/first.log" || fail "no 'stored' line: $(tail -5 "$top/first.log")"
+cmp -s "$top/work1/traces/run01_luding.h5" "$top/store/run01_luding.h5" || fail "the stored trace differs from the computed one"
+[[ -f $top/store/beds/bed_luding_h5.toml ]] || fail "no bed summary in the store"
+
+# 2. a new work folder: nothing to compute, the report from the store
+rm -rf "$top/work1" "$top/report"
+plan=$("$dosator" "${args[@]}" --work "$top/work2" --dry-run) || fail "the dry run failed"
+grep -q "estimated 0 particle-steps to compute of 3.67e+07 in all (0 run(s) done, 0 resumed), 1 in the trace store" <<<"$plan" ||
+  fail "the plan does not count the stored run: $plan"
+grep -Eq "(bed|dose) " <<<"$(grep -v '^dosator validate' <<<"$plan")" && fail "the plan still has commands: $plan"
+"$dosator" "${args[@]}" --work "$top/work2" >"$top/second.log" 2>&1 || { cat "$top/second.log"; fail "the second validate failed"; }
+[[ -e $top/work2/beds/bed_luding_h5.h5 ]] && fail "the bed was created although the run is stored"
+readme=$top/report/README.md
+grep -Eq '^\| 1 \| 2500 \| 1\.9 \| 2\.5 \| 5 \| 6\.0 \|.*\| 2\.39 \| -60\.22 \|$' "$readme" || fail "no run 1 row from the store in $readme"
+grep -Eq '^\| bed_luding_h5 \| 5 x 5 \| 2\.5 \| 0\.8 \| [0-9]+ \| [0-9]+\.[0-9] \|' "$readme" || fail "no bed row from the summary in $readme"
+grep -q "and its trace store \`$top/store\`" "$readme" || fail "the README does not name the store"
+
+# 3. another configuration: the stored trace no longer stands for the run
+echo "# changed" >>"$top/run01_luding.toml"
+sed -i 's/^machine_speed = 2500.0$/machine_speed = 2400.0/' "$top/run01_luding.toml"
+grep -q "^machine_speed = 2400.0$" "$top/run01_luding.toml" || fail "test set-up: run01_luding.toml has no 'machine_speed = 2500.0' line"
+plan=$("$dosator" "${args[@]}" --work "$top/work3" --dry-run) || fail "the third dry run failed"
+grep -q "(0 run(s) done, 0 resumed), about" <<<"$plan" || fail "a stale stored trace was taken: $plan"
+grep -q " dose .*run01_luding.toml" <<<"$plan" || fail "the changed run is not planned: $plan"
+
+# 4. reference and store together
+manifest $'store = "store"\nreference = "ref"'
+"$dosator" "${args[@]}" --work "$top/work4" --dry-run >"$top/both.log" 2>&1
+rc=$?
+[[ $rc -eq 2 ]] || fail "reference + store: exit $rc, expected 2"
+grep -q '"reference" and "store" exclude each other' "$top/both.log" || fail "reference + store: $(cat "$top/both.log")"
+echo "trace_store: stored, reported from the store on a new work folder, stale traces replanned, reference + store refused"
