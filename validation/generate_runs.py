@@ -177,6 +177,20 @@ def estimate(scale, row):
     return particles, steps
 
 
+def bed_estimate(scale, model, h_mm, box):
+    """(particles inserted, steps) of creating one bed. Inserted: bed.fill_factor (1.2) x the bed at solid
+    fraction 0.55 (docs/bed-and-dose.md, bed.count; measured 87,414 for the 74,948 kept of bed_luding_h5_box8).
+    Simulated time: the inserted column (fill 1.2 x 0.55 / insertion solid fraction 0.33 = 2 h tall) falls at
+    v_set, then ~2 ms of relaxation; measured: Luding h = 5 mm, v_set 0.8 m/s settled after 14.0-14.6 ms
+    (predicted 14.5, validation/report/NOTES.md), Hertz h = 5 mm, v_set 0.6 m/s, 19.6 ms (predicted 18.7,
+    validation/calibration/README.md)."""
+    s = SCALES[scale]
+    h = h_mm * 1e-3 * s["length_scale"]
+    particles = 1.2 * box ** 2 * (h * 1e3) * PARTICLES_PER_MM3 / s["psd_scale"] ** 3
+    seconds = 1.2 * 0.55 / 0.33 * h / MODELS[model]["v_set"] + 2e-3
+    return particles, seconds / s["bed_dt"]
+
+
 def suite(name, scale, models, rows):
     s = SCALES[scale]
     out = {}
@@ -205,11 +219,14 @@ def suite(name, scale, models, rows):
             key = (model, row["h_mm"], box_mm(scale, row["d_mm"]))
             if key not in beds_needed:
                 beds_needed.append(key)
+    total = 0.0
     for model, h, box in beds_needed:
         bname = bed_name(scale, model, h, box)
         out[bname + ".toml"] = bed_file(scale, model, h, box)
-        lines += ["[[bed]]", 'name = "%s"' % bname, 'config = "%s.toml"' % bname, ""]
-    total = 0.0
+        particles, steps = bed_estimate(scale, model, h, box)
+        total += particles * steps
+        lines += ["[[bed]]", 'name = "%s"' % bname, 'config = "%s.toml"' % bname,
+                  "estimated_particles = %d" % round(particles), "estimated_steps = %d" % round(steps), ""]
     for model in models:
         for row in rows:
             rname = "run%02d_%s" % (row["run"], model)

@@ -53,6 +53,8 @@ void read_beds(const toml::table& root, const fs::path& dir, const std::string& 
     BedEntry b;
     b.name = br.string("name", true);
     b.config = (dir / br.string("config", true)).lexically_normal();
+    b.estimated_particles = br.number("estimated_particles", false, 0);
+    b.estimated_steps = br.number("estimated_steps", false, 0);
     br.finish();
     if (!names.insert(b.name).second) throw InputError(where + ": the name \"" + b.name + "\" is used twice");
     if (!fs::exists(b.config))

@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <system_error>
 #include <thread>
 
@@ -129,12 +130,19 @@ constexpr double planning_rate_per_thread = 1.0e7;
 
 void print_plan(const Suite& suite, const std::vector<RunEntry>& runs, const std::vector<Task>& tasks,
                 const ValidateOptions& o, const Settings& s, const std::vector<std::string>& stored) {
+  // Beds count with their own estimate (suite.hpp BedEntry), each once; a resumed bed counts whole.
   double all_cost = 0, remaining = 0;
-  for (const RunEntry& e : runs)
+  std::set<std::string> beds;
+  for (const RunEntry& e : runs) {
     all_cost += e.estimated_cost();
+    if (beds.insert(e.bed).second) all_cost += suite.bed(e.bed).estimated_cost();
+  }
   int reused = 0, resumed = 0;
   for (const Task& t : tasks) {
-    if (t.is_bed) continue;
+    if (t.is_bed) {
+      if (t.state != TaskState::reused) remaining += suite.bed(t.name).estimated_cost();
+      continue;
+    }
     reused += t.state == TaskState::reused;
     resumed += t.resumed_at_step > 0;
     if (t.state != TaskState::reused) remaining += t.cost;

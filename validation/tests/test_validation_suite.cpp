@@ -139,10 +139,25 @@ TEST(Manifest, CommittedSuitesAreComplete) {
       EXPECT_GT(r.estimated_cost(), 0) << r.name;
       EXPECT_NE(r.bed.find(r.model), std::string::npos) << r.name << " uses " << r.bed;
     }
+    for (const BedEntry& b : s.beds)
+      EXPECT_GT(b.estimated_cost(), 0) << b.name;
     EXPECT_EQ(s.reference_dir.empty(), std::string(e.name) == "full") << e.name;
+    EXPECT_EQ(s.store_dir.empty(), std::string(e.name) != "full") << e.name; // only the report keeps traces
     EXPECT_EQ(s.tolerance.rel, 0.0);
     EXPECT_EQ(s.tolerance.abs, 0.0);
   }
+}
+
+// The plan's bed estimate against a measured bed (validation/report/NOTES.md; recreated 2026-12-22 with git
+// 3bd7960, the same bed to the printed digits): bed_luding_h5_box8 inserted 87,414 particles and settled
+// after 140,000 steps of 1e-7 s, 1.224e10 particle-steps. The estimate (inserted column falling at v_set, then
+// 2 ms) has no fitted constant for this bed; 15 % is the spread of the settling times measured for it and the
+// 9.5 mm bed (14.0-14.6 ms) plus the fill factor's rounding of the inserted count (1.166 measured, 1.2 taken).
+TEST(Suite, BedEstimateMatchesAMeasuredBed) {
+  const Suite s = load_suite(suite_manifest(validation_dir, "full"));
+  const BedEntry& b = s.bed("bed_luding_h5_box8");
+  EXPECT_NEAR(b.estimated_cost() / (87414.0 * 140000.0), 1.0, 0.15);
+  EXPECT_NEAR(b.estimated_particles / 87414.0, 1.0, 0.05);
 }
 
 // The full suite's box per tube (validation/README.md, "Scales"; sensitivity/README.md): every run's bed box

@@ -12,6 +12,9 @@ namespace dosator::validation {
 struct BedEntry {
   std::string name;
   std::filesystem::path config; // absolute
+  // Creating it: particles inserted and steps (validation/generate_runs.py bed_estimate); 0 = not stated.
+  double estimated_particles = 0, estimated_steps = 0;
+  double estimated_cost() const { return estimated_particles * estimated_steps; }
 };
 
 struct RunEntry {
