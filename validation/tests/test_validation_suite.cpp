@@ -150,9 +150,11 @@ TEST(Manifest, CommittedSuitesAreComplete) {
 
 // The plan's bed estimate against a measured bed (validation/report/NOTES.md; recreated 2026-12-22 with git
 // 3bd7960, the same bed to the printed digits): bed_luding_h5_box8 inserted 87,414 particles and settled
-// after 140,000 steps of 1e-7 s, 1.224e10 particle-steps. The estimate (inserted column falling at v_set, then
-// 2 ms) has no fitted constant for this bed; 15 % is the spread of the settling times measured for it and the
-// 9.5 mm bed (14.0-14.6 ms) plus the fill factor's rounding of the inserted count (1.166 measured, 1.2 taken).
+// after 140,000 steps of 1e-7 s, 1.224e10 particle-steps. The estimate is the inserted column falling at
+// v_set plus 2 ms of relaxation (its one constant, read off the h = 5 mm Luding and Hertz beds, so this
+// guards the formula and the manifest, not an independent prediction); 15 %: the spread of the settling
+// times of this bed and the 9.5 mm one (14.0-14.6 ms) plus the fill factor's rounding of the inserted count
+// (1.166 measured, 1.2 taken).
 TEST(Suite, BedEstimateMatchesAMeasuredBed) {
   const Suite s = load_suite(suite_manifest(validation_dir, "full"));
   const BedEntry& b = s.bed("bed_luding_h5_box8");
