@@ -4,6 +4,7 @@ set -euo pipefail
 packages=(build-essential cmake pkg-config
           libeigen3-dev libgsl-dev libsundials-dev libgtest-dev libbenchmark-dev libhdf5-dev
           libtomlplusplus-dev libcli11-dev libxxhash-dev
+          hdf5-tools   # h5dump, h5diff: the fault script bed_kill_resume compares beds with them
           python3-numpy python3-h5py python3-matplotlib
           cppcheck clang-tidy ccache
           liggghts)   # the peer label: LIGGGHTS 3.8.0 (and Open MPI) runs our decks (docs/liggghts.md)
