@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <omp.h>
 #include <sstream>
+#include <utility>
 
 namespace dosator {
 
@@ -48,6 +50,51 @@ double default_skin(const std::vector<double>& radius) {
 
 namespace {
 
+// Smallest and largest coordinate a of the points (min and max are exact: any split gives the same values).
+std::pair<double, double> bounds(const std::vector<Vec3>& x, int a) {
+  double lo = x[0][a], hi = lo;
+  const std::size_t n = x.size();
+#pragma omp parallel for schedule(static) reduction(min : lo) reduction(max : hi)
+  for (std::size_t i = 0; i < n; ++i) {
+    lo = std::min(lo, x[i][a]);
+    hi = std::max(hi, x[i][a]);
+  }
+  return {lo, hi};
+}
+
+double largest(const std::vector<double>& r) {
+  double r_max = 0.0;
+  const std::size_t n = r.size();
+#pragma omp parallel for schedule(static) reduction(max : r_max)
+  for (std::size_t i = 0; i < n; ++i)
+    r_max = std::max(r_max, r[i]);
+  return r_max;
+}
+
+// Counts c[1..n] in place to their running sums (c[0] = 0 stays): per static block of threads a partial
+// sum, then each block adds the sums of the blocks before it. Integer sums, so exactly the serial result.
+void prefix_sum(std::vector<std::uint32_t>& c) {
+  const std::size_t n = c.size() - 1;
+  std::vector<std::uint32_t> block_sum;
+#pragma omp parallel
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+#pragma omp single
+    block_sum.assign(threads + 1, 0);
+    const std::size_t begin = 1 + n * t / threads, end = 1 + n * (t + 1) / threads;
+    for (std::size_t i = begin + 1; i < end; ++i)
+      c[i] += c[i - 1];
+    block_sum[t + 1] = end > begin ? c[end - 1] : 0;
+#pragma omp barrier
+    std::uint32_t offset = 0;
+    for (std::size_t u = 0; u <= t; ++u)
+      offset += block_sum[u];
+    for (std::size_t i = begin; i < end; ++i)
+      c[i] += offset;
+  }
+}
+
 // The list's cells, no smaller than the cutoff 2 R_max + skin, so that every pair within reach lies in the
 // same or adjacent cells. Periodic axes span the box and need >= 3 cells (the stencil then never visits a
 // cell twice); open axes span the particles' bounds.
@@ -65,11 +112,7 @@ CellGrid list_grid(const Particles& p, const Box& box, double cutoff) {
       }
       continue;
     }
-    double lo = p.position[0][a], hi = lo;
-    for (const Vec3& x : p.position) {
-      lo = std::min(lo, x[a]);
-      hi = std::max(hi, x[a]);
-    }
+    const auto [lo, hi] = bounds(p.position, a);
     g.fit_axis(a, lo, hi - lo, cutoff, false);
   }
   // Slabs along x, one cell column each. A periodic ring needs an even count >= 4 so that even and odd
@@ -142,8 +185,7 @@ void build_half_list(const HalfListSearch& search, std::size_t n, NeighbourList&
     search.partners(static_cast<std::uint32_t>(i), [&](std::uint32_t) { ++count; });
     list.row_start[i + 1] = count;
   }
-  for (std::size_t i = 0; i < n; ++i)
-    list.row_start[i + 1] += list.row_start[i];
+  prefix_sum(list.row_start);
   list.partner.resize(list.row_start[n]);
   list.history.assign(list.row_start[n], ContactHistory{});
 #pragma omp parallel for schedule(dynamic, 256)
@@ -160,20 +202,35 @@ NeighbourList pairs_with_history(const NeighbourList& l) {
   NeighbourList kept;
   const std::size_t n = l.row_start.size() - 1;
   kept.row_start.assign(n + 1, 0);
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t count = 0;
     for (std::uint32_t e = l.row_start[i]; e < l.row_start[i + 1]; ++e)
       count += holds_history(l.history[e]) ? 1 : 0;
-    kept.row_start[i + 1] = kept.row_start[i] + count;
+    kept.row_start[i + 1] = count;
   }
-  kept.partner.reserve(kept.row_start[n]);
-  kept.history.reserve(kept.row_start[n]);
-  for (std::size_t e = 0; e < l.partner.size(); ++e)
-    if (holds_history(l.history[e])) {
-      kept.partner.push_back(l.partner[e]);
-      kept.history.push_back(l.history[e]);
-    }
+  prefix_sum(kept.row_start);
+  kept.partner.resize(kept.row_start[n]);
+  kept.history.resize(kept.row_start[n]);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t k = kept.row_start[i];
+    for (std::uint32_t e = l.row_start[i]; e < l.row_start[i + 1]; ++e)
+      if (holds_history(l.history[e])) {
+        kept.partner[k] = l.partner[e];
+        kept.history[k++] = l.history[e];
+      }
+  }
   return kept;
+}
+
+// to = from, the copy in parallel (static: each thread writes the block of particles it owns).
+void copy_positions(const std::vector<Vec3>& from, std::vector<Vec3>& to) {
+  to.resize(from.size());
+  const std::size_t n = from.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    to[i] = from[i];
 }
 
 } // namespace
@@ -200,10 +257,7 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
     list = std::move(next);
     return;
   }
-  double r_max = 0.0;
-  for (double r : p.radius)
-    r_max = std::max(r_max, r);
-  const CellGrid grid = list_grid(p, box, 2.0 * r_max + skin);
+  const CellGrid grid = list_grid(p, box, 2.0 * largest(p.radius) + skin);
   // Only the pairs with a history are carried over: the old list is freed before the new one is built.
   NeighbourList previous;
   if (list.row_start.size() == n + 1) previous = pairs_with_history(list);
@@ -217,7 +271,7 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
   build_half_list({p, grid, bins.cell_start, slabs > 1, box.half_length(), box.full_length(), skin}, n, next);
   if (previous.row_start.size() == n + 1) carry_history(previous, bins.order, next);
   previous = NeighbourList{};
-  next.position_at_build = p.position;
+  copy_positions(p.position, next.position_at_build);
   new_to_old = std::move(bins.order);
   list = std::move(next);
 }

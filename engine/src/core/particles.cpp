@@ -39,8 +39,10 @@ void Particles::permute(const std::vector<std::uint32_t>& new_to_old) {
       scratch;
   for_each_field([&](const char*, const char*, auto& values) {
     auto& out = std::get<std::decay_t<decltype(values)>>(scratch);
-    out.resize(new_to_old.size());
-    for (std::size_t k = 0; k < new_to_old.size(); ++k)
+    const std::size_t n = new_to_old.size();
+    out.resize(n);
+#pragma omp parallel for schedule(static) // a plain gather: the same values for any split
+    for (std::size_t k = 0; k < n; ++k)
       out[k] = values[new_to_old[k]];
     values.swap(out);
   });

@@ -129,13 +129,19 @@ void Simulation::rebuild() {
 void Simulation::refresh_wall_masks() {
   const std::size_t n = particles_.size();
   wall_touching_.assign(walls_.size(), std::vector<std::uint8_t>(n, 0));
-  for (std::size_t w = 0; w < walls_.size(); ++w)
-    for (std::size_t i = 0; i < n; ++i) {
-      const ContactHistory* h = wall_history_[w].find(i);
-      for (std::size_t s = 0; h != nullptr && s < wall_history_[w].slots(); ++s)
-        if (holds_history(h[s])) wall_touching_[w][i] |= static_cast<std::uint8_t>(1u << s);
-      if (wall_touching_[w][i] == 0) wall_history_[w].remove(i); // zero histories: as none
-    }
+  // Per block of the histories' pools (remove() touches only particle i's block): the same pools for any
+  // thread count.
+  const std::size_t blocks = (n + WallHistories::block - 1) / WallHistories::block;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t b = 0; b < blocks; ++b)
+      for (std::size_t i = b * WallHistories::block; i < std::min(n, (b + 1) * WallHistories::block); ++i) {
+        const ContactHistory* h = wall_history_[w].find(i);
+        for (std::size_t s = 0; h != nullptr && s < wall_history_[w].slots(); ++s)
+          if (holds_history(h[s])) wall_touching_[w][i] |= static_cast<std::uint8_t>(1u << s);
+        if (wall_touching_[w][i] == 0) wall_history_[w].remove(i); // zero histories: as none
+      }
+  }
 }
 
 std::vector<std::vector<ContactHistory>> Simulation::dense_wall_history() const {

@@ -38,11 +38,17 @@ void WallHistories::remove(std::size_t i) {
 
 void WallHistories::gather(const std::vector<std::uint32_t>& order) {
   WallHistories out;
-  out.reset(slots_, order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    const ContactHistory* h = find(order[k]);
-    if (h != nullptr) std::copy_n(h, slots_, out.find_or_add(k));
-  }
+  const std::size_t n = order.size();
+  out.reset(slots_, n);
+  // One output block per iteration: its entries go into its own pool only, in the serial order, so the
+  // pools come out the same for any thread count.
+  const std::size_t blocks = out.pools_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b)
+    for (std::size_t k = b * block; k < std::min(n, (b + 1) * block); ++k) {
+      const ContactHistory* h = find(order[k]);
+      if (h != nullptr) std::copy_n(h, slots_, out.find_or_add(k));
+    }
   *this = std::move(out);
 }
 
