@@ -51,56 +51,58 @@ std::size_t block_begin(std::size_t n, std::size_t t, std::size_t threads) {
   return n * t / threads;
 }
 
-// counts[t * ncell + c] (points of cell c in thread t's block) becomes the first sorted position of those
-// points: the cells in order, within a cell the threads in order, i.e. the original order (stable). Adds up
-// cell_start on the way.
-void offsets_by_cell_and_thread(std::vector<std::uint32_t>& counts, std::size_t threads,
-                                std::vector<std::uint32_t>& cell_start) {
-  const std::size_t ncell = cell_start.size() - 1;
+// row[t][c], the points of cell c in thread t's block, becomes the first sorted position of those points:
+// the cells in order, within a cell the threads in order, i.e. the original order (stable).
+void offsets_by_cell_and_thread(const std::vector<std::uint32_t*>& row, std::size_t ncell) {
   std::uint32_t running = 0;
-  for (std::size_t c = 0; c < ncell; ++c) {
-    for (std::size_t t = 0; t < threads; ++t) {
-      const std::uint32_t k = counts[t * ncell + c];
-      counts[t * ncell + c] = running;
+  for (std::size_t c = 0; c < ncell; ++c)
+    for (std::uint32_t* r : row) {
+      const std::uint32_t k = r[c];
+      r[c] = running;
       running += k;
     }
-    cell_start[c + 1] = running;
-  }
 }
 
 } // namespace
 
 // A counting sort in parallel that gives exactly the serial stable order: each thread counts the cells of
 // its static block of points, a prefix over (cell, thread) pairs gives every (cell, block) its first
-// position, and each thread then places its block's points in their order. One count per cell and thread
-// (4 B x cells x threads) beside the per-point cell index.
+// position, and each thread then places its block's points in their order, advancing its positions. The last
+// thread counts and advances in cell_start[c + 1]: its positions end at the end of cell c, i.e. at the next
+// cell's start, so cell_start is complete when the points are placed. Beside the per-point cell index that
+// is 4 B x cells x (threads - 1) of counts (the serial sort's copy of cell_start, one thread fewer).
 CellBins CellGrid::bin(const std::vector<Vec3>& points) const {
   const std::size_t n = points.size(), ncell = cell_count();
   std::vector<std::uint32_t> cell_of(n);
   CellBins bins;
   bins.cell_start.assign(ncell + 1, 0);
   bins.order.resize(n);
-  std::vector<std::uint32_t> counts;
-  std::size_t threads = 1;
+  // Allocated here, not in the team: on the main thread's heap, as the serial sort's buffers were.
+  const auto most = static_cast<std::size_t>(std::max(omp_get_max_threads(), 1));
+  std::vector<std::uint32_t> counts((most - 1) * ncell, 0);
+  std::vector<std::uint32_t*> row; // [thread]
+  row.reserve(most);
 #pragma omp parallel
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
 #pragma omp single
     {
-      threads = static_cast<std::size_t>(omp_get_num_threads());
-      counts.assign(threads * ncell, 0);
-    } // implied barrier: counts is ready
-    const std::size_t begin = block_begin(n, t, threads), end = block_begin(n, t + 1, threads);
-    std::uint32_t* count = counts.data() + t * ncell;
+      const auto threads = static_cast<std::size_t>(omp_get_num_threads()); // <= most
+      for (std::size_t u = 0; u + 1 < threads; ++u)
+        row.push_back(counts.data() + u * ncell);
+      row.push_back(bins.cell_start.data() + 1);
+    } // implied barrier: the rows are ready
+    const std::size_t begin = block_begin(n, t, row.size()), end = block_begin(n, t + 1, row.size());
+    std::uint32_t* position = row[t];
     for (std::size_t i = begin; i < end; ++i) {
       cell_of[i] = static_cast<std::uint32_t>(index_of(points[i]));
-      ++count[cell_of[i]];
+      ++position[cell_of[i]];
     }
 #pragma omp barrier
 #pragma omp single
-    offsets_by_cell_and_thread(counts, threads, bins.cell_start);
+    offsets_by_cell_and_thread(row, ncell);
     for (std::size_t i = begin; i < end; ++i)
-      bins.order[count[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+      bins.order[position[cell_of[i]]++] = static_cast<std::uint32_t>(i);
   }
   return bins;
 }

@@ -75,13 +75,12 @@ double largest(const std::vector<double>& r) {
 // sum, then each block adds the sums of the blocks before it. Integer sums, so exactly the serial result.
 void prefix_sum(std::vector<std::uint32_t>& c) {
   const std::size_t n = c.size() - 1;
-  std::vector<std::uint32_t> block_sum;
+  // Allocated before the team starts: on the main thread's heap.
+  std::vector<std::uint32_t> block_sum(static_cast<std::size_t>(std::max(omp_get_max_threads(), 1)) + 1, 0);
 #pragma omp parallel
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-#pragma omp single
-    block_sum.assign(threads + 1, 0);
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads()); // <= omp_get_max_threads()
     const std::size_t begin = 1 + n * t / threads, end = 1 + n * (t + 1) / threads;
     for (std::size_t i = begin + 1; i < end; ++i)
       c[i] += c[i - 1];
