@@ -14,6 +14,11 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -165,4 +170,90 @@ TEST_F(Seal, WriteFailuresNameTheFileAndTheReason) {
     EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos) << e.what();
   }
   EXPECT_TRUE(test::no_temp_files(dir));
+}
+
+namespace {
+
+// A plain HDF5 file at `p` (File::create: a zero user block) with `n` pseudo-random doubles (a 64-bit LCG,
+// Knuth's MMIX constants): deflate leaves them about 8 n bytes, several pieces of the 1 MiB digest buffer.
+void write_unsealed(const fs::path& p, std::size_t n) {
+  h5::File f = h5::File::create(p, p.string());
+  std::vector<double> v(n);
+  std::uint64_t x = 1;
+  for (double& e : v) {
+    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+    e = static_cast<double>(x >> 11) * 0x1p-53;
+  }
+  f.write("v", v);
+  f.close();
+}
+
+} // namespace
+
+// seal::seal_file seals a file on disk, streaming its content (here several pieces of the 1 MiB buffer):
+// exactly the seal of the documented layout (the digest of the bytes after the block, computed here from the
+// whole file), and each damage after it is detected.
+TEST_F(Seal, AFileSealedOnDiskVerifiesAndDamageIsDetected) {
+  const fs::path p = dir / "big.h5";
+  write_unsealed(p, std::size_t{1} << 19);
+  const std::string plain = slurp(p);
+  ASSERT_GT(plain.size(), seal::block_size + (std::size_t{3} << 20));
+  EXPECT_EQ(plain.substr(0, seal::block_size), std::string(seal::block_size, '\0')); // HDF5 leaves it zero
+  seal::seal_file(p, "big");
+  const std::string bytes = slurp(p);
+  ASSERT_EQ(bytes.size(), plain.size());
+  EXPECT_EQ(bytes.substr(seal::block_size), plain.substr(seal::block_size)); // only the block changed
+  const std::string content = bytes.substr(seal::block_size);
+  const std::string body = "dosator-hdf5-seal 1\ncontent-bytes " + std::to_string(content.size()) +
+                           "\ncontent-xxh3-128 " + digest_bytes(content.data(), content.size()).hex() + "\n";
+  EXPECT_EQ(bytes.substr(0, body.size()), body);
+  EXPECT_EQ(seal::check(p).state, seal::State::sealed);
+  EXPECT_EQ(refusal(p), "(opened)");
+  // A flipped byte in the last of the digest's pieces, and one in the first.
+  for (const std::size_t at : {bytes.size() - 100, seal::block_size + 10}) {
+    std::string damaged = bytes;
+    damaged[at] = static_cast<char>(damaged[at] ^ 0x04);
+    test::spit(dir / "bad.h5", damaged);
+    EXPECT_EQ(refusal(dir / "bad.h5"), (dir / "bad.h5").string() + ": damaged: content digest mismatch")
+        << at;
+  }
+  // Sealed twice: refused (the block is no longer zero), the file left as it was.
+  EXPECT_THROW(seal::seal_file(p, "big"), std::invalid_argument);
+  EXPECT_EQ(slurp(p), bytes);
+  try {
+    seal::seal_file(dir / "missing.h5", "shown");
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "shown: cannot seal " + (dir / "missing.h5").string() + ": No such file or directory");
+  }
+}
+
+// A writer killed while its file is being written (here by SIGKILL in a child process, half-way through the
+// datasets: the HDF5 file exists on disk, unsealed, under its temporary name) leaves the old file intact and
+// readable; its temporary, which carries no seal, is refused if opened (the next run removes it as stale:
+// test_atomic_file.cpp).
+TEST_F(Seal, AnInterruptedWriteLeavesTheOldFileAndNoSealedOutput) {
+  const fs::path p = dir / "t.h5";
+  write_trace(p, sample_trace());
+  const std::string before = slurp(p);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    write_hdf5_atomically(p, [](h5::File& f) {
+      f.write("a", std::vector<double>(std::size_t{1} << 18, 1.0));
+      std::raise(SIGKILL);
+    });
+    std::_Exit(3); // not reached
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << status;
+  EXPECT_EQ(slurp(p), before);
+  expect_same_trace(read_trace(p), sample_trace());
+  const fs::path tmp = p.string() + ".tmp." + std::to_string(child);
+  ASSERT_TRUE(fs::exists(tmp));
+  EXPECT_NE(seal::check(tmp).state, seal::State::sealed);
+  EXPECT_NE(refusal(tmp), "(opened)");
+  fs::remove(tmp);
 }

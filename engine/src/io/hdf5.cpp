@@ -5,8 +5,15 @@
 #include "dosator/io/seal.hpp"
 
 #include <hdf5.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <limits>
 #include <type_traits>
@@ -25,11 +32,16 @@ void ensure_initialised() {
     // No H5close at exit: our handles are RAII objects that close in order (objects, then their file), and a
     // library shut down by atexit before them -- or one that still holds a file whose close failed, which
     // HDF5 1.10's H5F_term_package dereferences after freeing (a segfault at exit) -- must never be reached.
-    // Every file we write is in memory until its sealed image is written (File::create), so at exit there
-    // is nothing of ours left to flush.
+    // Every file we write is closed (flushed) before it is sealed and renamed (write_hdf5_atomically), so
+    // at exit there is nothing of ours left to flush.
     H5dont_atexit();
     if (H5open() < 0) throw Error("HDF5: cannot initialise the library");
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // errors become exceptions, not stderr noise
+    // HDF5 keeps freed blocks in its own free lists for reuse, by default up to 1 + 4 + 16 MiB in all
+    // (H5set_free_list_limits, HDF5 reference manual), which a run's resident memory would keep after the
+    // bed is read; 64 KiB per kind is plenty for reuse between datasets.
+    if (H5set_free_list_limits(1 << 16, 1 << 14, 1 << 16, 1 << 14, 1 << 16, 1 << 14) < 0)
+      throw Error("HDF5: cannot set the free list limits");
     return true;
   }();
   (void)done;
@@ -125,6 +137,14 @@ std::string type_description(hid_t type) {
 }
 
 } // namespace
+
+void release_free_memory() {
+  ensure_initialised();
+  H5garbage_collect();
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
 
 std::int64_t open_object_count() {
   ensure_initialised();
@@ -346,10 +366,10 @@ std::vector<std::uint64_t> Dataset::shape() const {
 
 namespace {
 
-// Reads the whole dataset into `out` (resized) after checking type and shape. `width` = 1 for 1-D,
-// 3 for N x 3.
+// The number of rows of `d` after checking its type (that of T) and shape (1-D for `width` = 1, else
+// N x `width`); Error otherwise.
 template <class T>
-void read_dataset(const Dataset& d, std::size_t width, std::vector<T>& out, std::size_t& rows) {
+std::size_t checked_rows(const Dataset& d, std::size_t width) {
   Handle type = checked(H5Dget_type(d.id()), d, "cannot read the type");
   if (!same_kind<T>(type.id())) d.fail("is " + type_description(type.id()) + ", expected " + TypeOf<T>::name);
   const std::vector<std::uint64_t> shape = d.shape();
@@ -361,24 +381,27 @@ void read_dataset(const Dataset& d, std::size_t width, std::vector<T>& out, std:
     d.fail("has shape (" + s + "), expected " +
            (width == 1 ? std::string("N") : "N x " + std::to_string(width)));
   }
-  rows = static_cast<std::size_t>(shape[0]);
-  if (rows > std::numeric_limits<std::size_t>::max() / (width * sizeof(T))) d.fail("is too large");
-  out.resize(rows * width);
-  if (!out.empty())
-    check(H5Dread(d.id(), TypeOf<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), d, "cannot read");
+  if (shape[0] > std::numeric_limits<std::size_t>::max() / (width * sizeof(T))) d.fail("is too large");
+  return static_cast<std::size_t>(shape[0]);
+}
+
+// Reads the whole dataset into `out`, `count` elements of T (rows x width, checked_rows).
+template <class T>
+void read_into(const Dataset& d, T* out, std::size_t count) {
+  if (count > 0)
+    check(H5Dread(d.id(), TypeOf<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out), d, "cannot read");
 }
 
 template <class T>
 std::vector<T> read_1d(const Dataset& d) {
-  std::vector<T> v;
-  std::size_t rows = 0;
-  read_dataset(d, 1, v, rows);
+  std::vector<T> v(checked_rows<T>(d, 1));
+  read_into(d, v.data(), v.size());
   return v;
 }
 
+// Creates the dataset `name` of rows x width values of T in `g` (the layout of Group::write), unwritten.
 template <class T>
-Dataset write_dataset(const Group& g, const std::string& name, const T* data, std::size_t rows,
-                      std::size_t width) {
+Dataset create_dataset(const Group& g, const std::string& name, std::size_t rows, std::size_t width) {
   const std::string object = join(g.object(), name);
   const Handle owner(-1, g.file(), object);
   const htri_t exists = H5Lexists(g.id(), name.c_str(), H5P_DEFAULT);
@@ -405,7 +428,14 @@ Dataset write_dataset(const Group& g, const std::string& name, const T* data, st
       H5Dcreate2(g.id(), name.c_str(), TypeOf<T>::file(), space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
       g.file(), object);
   if (!d.valid()) owner.fail("cannot create the dataset");
-  if (elements > 0)
+  return d;
+}
+
+template <class T>
+Dataset write_dataset(const Group& g, const std::string& name, const T* data, std::size_t rows,
+                      std::size_t width) {
+  Dataset d = create_dataset<T>(g, name, rows, width);
+  if (rows * width > 0)
     check(H5Dwrite(d.id(), TypeOf<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data), d, "cannot write");
   return d;
 }
@@ -432,12 +462,9 @@ std::vector<std::uint8_t> Dataset::read_uint8() const {
 }
 
 std::vector<Vec3> Dataset::read_vec3() const {
-  std::vector<double> flat;
-  std::size_t rows = 0;
-  read_dataset(*this, 3, flat, rows);
-  std::vector<Vec3> v(rows);
-  for (std::size_t k = 0; k < rows; ++k)
-    v[k] = Vec3{flat[3 * k], flat[3 * k + 1], flat[3 * k + 2]};
+  // Straight into the Vec3s (three packed doubles, as written): no flat copy beside them.
+  std::vector<Vec3> v(checked_rows<double>(*this, 3));
+  read_into(*this, reinterpret_cast<double*>(v.data()), 3 * v.size());
   return v;
 }
 
@@ -456,6 +483,81 @@ template std::vector<std::uint32_t> Dataset::read<std::uint32_t>() const;
 template std::vector<std::uint16_t> Dataset::read<std::uint16_t>() const;
 template std::vector<std::uint8_t> Dataset::read<std::uint8_t>() const;
 template std::vector<Vec3> Dataset::read<Vec3>() const;
+
+namespace {
+
+// Reads (`write` false) or writes rows [first, first + rows) of `d` (width values of S each) from or into
+// `data`: a hyperslab of the file's dataspace, a matching one in memory.
+template <class S>
+void transfer_rows(const Dataset& d, std::size_t width, std::size_t first, std::size_t rows, S* data,
+                   bool write) {
+  const int rank = width == 1 ? 1 : 2;
+  const hsize_t start[2] = {first, 0}, count[2] = {rows, width};
+  Handle file_space = checked(H5Dget_space(d.id()), d, "cannot read the dataspace");
+  check(H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start, nullptr, count, nullptr), d,
+        "cannot select rows");
+  Handle memory_space = checked(H5Screate_simple(rank, count, nullptr), d, "cannot create the dataspace");
+  const herr_t status =
+      write ? H5Dwrite(d.id(), TypeOf<S>::memory(), memory_space.id(), file_space.id(), H5P_DEFAULT, data)
+            : H5Dread(d.id(), TypeOf<S>::memory(), memory_space.id(), file_space.id(), H5P_DEFAULT, data);
+  check(status, d, write ? "cannot write" : "cannot read");
+}
+
+// The element type as stored (Vec3: three doubles), the values per row and the rows of a block.
+template <class T>
+struct Blocks {
+  static constexpr bool vec3 = std::is_same_v<T, Vec3>;
+  using Scalar = std::conditional_t<vec3, double, T>;
+  static constexpr std::size_t width = vec3 ? 3 : 1;
+  static constexpr std::size_t rows =
+      std::max<std::size_t>(1, Dataset::block_bytes / (width * sizeof(Scalar)));
+};
+
+} // namespace
+
+template <class T>
+std::size_t Dataset::read_blocks(const std::function<void(std::size_t, const std::vector<T>&)>& each) const {
+  using B = Blocks<T>;
+  const std::size_t rows = checked_rows<typename B::Scalar>(*this, B::width);
+  std::vector<T> block;
+  for (std::size_t first = 0; first < rows; first += B::rows) {
+    block.resize(std::min(B::rows, rows - first));
+    transfer_rows(*this, B::width, first, block.size(), reinterpret_cast<typename B::Scalar*>(block.data()),
+                  false);
+    each(first, block);
+  }
+  return rows;
+}
+
+template <class T>
+Dataset Group::write_blocks(const std::string& name, std::size_t rows,
+                            const std::function<void(std::size_t, std::vector<T>&)>& fill) const {
+  using B = Blocks<T>;
+  Dataset d = create_dataset<typename B::Scalar>(*this, name, rows, B::width);
+  std::vector<T> block;
+  for (std::size_t first = 0; first < rows; first += B::rows) {
+    block.resize(std::min(B::rows, rows - first));
+    fill(first, block);
+    transfer_rows(d, B::width, first, block.size(), reinterpret_cast<typename B::Scalar*>(block.data()),
+                  true);
+  }
+  return d;
+}
+
+template Dataset
+Group::write_blocks<double>(const std::string&, std::size_t,
+                            const std::function<void(std::size_t, std::vector<double>&)>&) const;
+template Dataset
+Group::write_blocks<std::uint8_t>(const std::string&, std::size_t,
+                                  const std::function<void(std::size_t, std::vector<std::uint8_t>&)>&) const;
+template Dataset Group::write_blocks<Vec3>(const std::string&, std::size_t,
+                                           const std::function<void(std::size_t, std::vector<Vec3>&)>&) const;
+template std::size_t
+Dataset::read_blocks<double>(const std::function<void(std::size_t, const std::vector<double>&)>&) const;
+template std::size_t Dataset::read_blocks<std::uint8_t>(
+    const std::function<void(std::size_t, const std::vector<std::uint8_t>&)>&) const;
+template std::size_t
+Dataset::read_blocks<Vec3>(const std::function<void(std::size_t, const std::vector<Vec3>&)>&) const;
 
 Dataset Group::write(const std::string& name, const std::vector<double>& v) const {
   return write_dataset(*this, name, v.data(), v.size(), 1);
@@ -534,12 +636,12 @@ std::vector<std::string> Group::link_names() const {
   return names;
 }
 
-File File::create(const std::string& name) {
+File File::create(const std::filesystem::path& on_disk, const std::string& name) {
   ensure_initialised();
   const Handle owner(-1, name, "/");
   Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), owner, "cannot create the file access properties");
-  // In memory, grown in 4 MiB steps, never written by HDF5 (no backing store): see the header.
-  check(H5Pset_fapl_core(fapl.id(), std::size_t{1} << 22, 0), owner, "cannot select the memory driver");
+  // Written to `on_disk` as it is built (HDF5's default sec2 driver: pwrite), never held whole in memory.
+  check(H5Pset_fapl_sec2(fapl.id()), owner, "cannot select the POSIX file driver");
   // v1.8+ object headers and superblock carry checksums (corrupted metadata is detected); still readable
   // by HDF5 1.10. SEMI: closing fails (instead of silently staying open) while objects are open.
   check(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V18, H5F_LIBVER_V110), owner,
@@ -547,61 +649,9 @@ File File::create(const std::string& name) {
   check(H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_SEMI), owner, "cannot set the close degree");
   Handle fcpl = checked(H5Pcreate(H5P_FILE_CREATE), owner, "cannot create the file creation properties");
   check(H5Pset_userblock(fcpl.id(), seal::block_size), owner, "cannot reserve the user block for the seal");
-  const hid_t id = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
-  if (id < 0) owner.fail("cannot create the file in memory");
+  const hid_t id = H5Fcreate(on_disk.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
+  if (id < 0) owner.fail("cannot create " + on_disk.string());
   return File(id, name, "/");
-}
-
-namespace {
-
-// Bob Jenkins' lookup3 hashlittle() with initial value 0, byte by byte as HDF5's H5_checksum_lookup3: the
-// checksum of HDF5's version 2 superblock (HDF5 File Format Specification, "Superblock", "Checksum").
-std::uint32_t lookup3(const unsigned char* k, std::size_t length) {
-  auto rot = [](std::uint32_t x, int r) { return (x << r) | (x >> (32 - r)); };
-  auto word = [](const unsigned char* p) {
-    return std::uint32_t{p[0]} | std::uint32_t{p[1]} << 8 | std::uint32_t{p[2]} << 16 |
-           std::uint32_t{p[3]} << 24;
-  };
-  std::uint32_t a = 0xdeadbeef + static_cast<std::uint32_t>(length), b = a, c = a;
-  for (; length > 12; length -= 12, k += 12) {
-    a += word(k), b += word(k + 4), c += word(k + 8);
-    a -= c, a ^= rot(c, 4), c += b, b -= a, b ^= rot(a, 6), a += c, c -= b, c ^= rot(b, 8), b += a;
-    a -= c, a ^= rot(c, 16), c += b, b -= a, b ^= rot(a, 19), a += c, c -= b, c ^= rot(b, 4), b += a;
-  }
-  if (length == 0) return c;
-  unsigned char tail[12] = {};
-  std::memcpy(tail, k, length);
-  a += word(tail), b += word(tail + 4), c += word(tail + 8);
-  c ^= b, c -= rot(b, 14), a ^= c, a -= rot(c, 11), b ^= a, b -= rot(a, 25), c ^= b, c -= rot(b, 16);
-  a ^= c, a -= rot(c, 4), b ^= a, b -= rot(a, 14), c ^= b, c -= rot(b, 24);
-  return c;
-}
-
-// H5Fget_file_image of HDF5 1.10 stores a wrong checksum in a version 2 superblock (the bytes it covers are
-// right: the image then fails to open with "incorrect metadata checksum"); it is computed again here. The
-// superblock: signature, version, offset and length sizes, flags (12 bytes), four addresses, checksum.
-void repair_superblock_checksum(std::vector<unsigned char>& image, std::size_t at, const Handle& owner) {
-  if (image.size() < at + 12 || image[at + 8] < 2) return; // versions 0 and 1 carry no checksum
-  const std::size_t covered = 12 + 4 * std::size_t{image[at + 9]};
-  if (image.size() < at + covered + 4) owner.fail("the file image has a short superblock");
-  const std::uint32_t sum = lookup3(image.data() + at, covered);
-  for (int k = 0; k < 4; ++k)
-    image[at + covered + k] = static_cast<unsigned char>(sum >> (8 * k));
-}
-
-} // namespace
-
-std::vector<unsigned char> File::close_to_image() {
-  if (H5Fflush(id(), H5F_SCOPE_LOCAL) < 0) fail("cannot flush");
-  // The image starts at the superblock: the user block, zero, is put in front of it.
-  const ssize_t size = H5Fget_file_image(id(), nullptr, 0);
-  if (size < 0) fail("cannot read the file image");
-  std::vector<unsigned char> image(seal::block_size + static_cast<std::size_t>(size));
-  if (H5Fget_file_image(id(), image.data() + seal::block_size, static_cast<std::size_t>(size)) != size)
-    fail("cannot read the file image");
-  close();
-  repair_superblock_checksum(image, seal::block_size, *this);
-  return image;
 }
 
 namespace {
@@ -775,16 +825,27 @@ void copy_contents(const File& from, const File& to) {
 
 // ---- atomic writing ---------------------------------------------------------------------------------------
 
+namespace {
+
+// Creates (or truncates) `tmp` with open(2), so that a folder that is missing or not writable is reported
+// as the system reports it ("<path>: cannot write <tmp>: Permission denied") before HDF5 opens it.
+void create_empty(const std::filesystem::path& tmp, const std::filesystem::path& path) {
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0 || ::close(fd) != 0)
+    throw std::runtime_error(path.string() + ": cannot write " + tmp.string() + ": " + std::strerror(errno));
+}
+
+} // namespace
+
 void write_hdf5_atomically(const std::filesystem::path& path, const std::function<void(h5::File&)>& write) {
   replace_file_atomically(path, [&](const std::filesystem::path& tmp) {
-    std::vector<unsigned char> image;
+    create_empty(tmp, path);
     {
-      h5::File f = h5::File::create(path.string());
+      h5::File f = h5::File::create(tmp, path.string());
       write(f);
-      image = f.close_to_image();
+      f.close();
     }
-    seal::seal_image(image);
-    seal::write_bytes(tmp, image, path.string());
+    seal::seal_file(tmp, path.string());
   });
 }
 

@@ -3,6 +3,7 @@
 #include "dosator/io/digest.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string_view>
+#include <utility>
 
 namespace dosator::seal {
 
@@ -124,36 +126,66 @@ Verdict check(const std::filesystem::path& path) {
   return check_content(path, *p);
 }
 
-void seal_image(std::vector<unsigned char>& image) {
-  if (image.size() < block_size ||
-      std::any_of(image.begin(), image.begin() + block_size, [](unsigned char c) { return c != 0; }))
-    throw std::invalid_argument("seal: the file image has no empty 512-byte user block");
-  const std::uint64_t content_bytes = image.size() - block_size;
-  const std::string body = seal_body(content_bytes, digest_bytes(image.data() + block_size, content_bytes));
+namespace {
+
+// The 512-byte seal of `content_bytes` bytes with digest `content`: the text, NUL-padded to block_size.
+std::string seal_block(std::uint64_t content_bytes, const Digest& content) {
+  const std::string body = seal_body(content_bytes, content);
   std::string text = body;
   text.append(seal_key).append(digest_bytes(body.data(), body.size()).hex()).append("\n");
-  std::copy(text.begin(), text.end(), image.begin()); // 20 + 35 + 50 + 47 bytes: well inside the block
+  text.resize(block_size, '\0'); // 20 + 35 + 50 + 47 bytes: well inside the block
+  return text;
 }
 
-void write_bytes(const std::filesystem::path& path, const std::vector<unsigned char>& bytes,
-                 const std::string& display) {
-  auto fail = [&](int error) {
-    throw std::runtime_error(display + ": cannot write " + path.string() + ": " + std::strerror(error));
-  };
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (fd < 0) fail(errno);
+// pread(2)/pwrite(2) of exactly `n` bytes at `offset`, retrying short transfers and EINTR; false with errno
+// set on failure (a short read at the end of the file: errno 0).
+template <class Transfer, class Byte>
+bool transfer_all(Transfer transfer, int fd, Byte* data, std::size_t n, off_t offset) {
   std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int error = n < 0 ? errno : ENOSPC; // write(2) returns 0 only when nothing more fits
-      ::close(fd);
-      fail(error);
+  while (done < n) {
+    const ssize_t got = transfer(fd, data + done, n - done, offset + static_cast<off_t>(done));
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) {
+      if (got == 0) errno = 0;
+      return false;
     }
-    done += static_cast<std::size_t>(n);
+    done += static_cast<std::size_t>(got);
   }
-  if (::close(fd) != 0) fail(errno); // NFS and some file systems report a full disk only here
+  return true;
+}
+
+// Closes the descriptor it owns on every path out (close() once explicitly to see its error).
+struct FileDescriptor {
+  int fd;
+  explicit FileDescriptor(int f) : fd(f) {}
+  FileDescriptor(const FileDescriptor&) = delete;
+  FileDescriptor& operator=(const FileDescriptor&) = delete;
+  ~FileDescriptor() {
+    if (fd >= 0) ::close(fd);
+  }
+  int close() { return ::close(std::exchange(fd, -1)); }
+};
+
+} // namespace
+
+void seal_file(const std::filesystem::path& path, const std::string& display) {
+  auto fail = [&](const std::string& what, int error) {
+    throw std::runtime_error(display + ": cannot " + what + " " + path.string() + ": " +
+                             (error != 0 ? std::strerror(error) : "unexpected end of file"));
+  };
+  FileDescriptor fd(::open(path.c_str(), O_RDWR | O_CLOEXEC));
+  if (fd.fd < 0) fail("seal", errno);
+  std::array<char, block_size> block{};
+  if (!transfer_all(::pread, fd.fd, block.data(), block.size(), 0)) fail("read the user block of", errno);
+  if (std::any_of(block.begin(), block.end(), [](char c) { return c != 0; }))
+    throw std::invalid_argument("seal: " + path.string() + " has no empty 512-byte user block");
+  struct stat st {};
+  if (::fstat(fd.fd, &st) != 0) fail("read the size of", errno);
+  // The content is read back from the file in 1 MiB pieces (file_digest, digest.hpp): never held whole.
+  const std::string text =
+      seal_block(static_cast<std::uint64_t>(st.st_size) - block_size, file_digest(path, block_size));
+  if (!transfer_all(::pwrite, fd.fd, text.data(), text.size(), 0)) fail("seal", errno);
+  if (fd.close() != 0) fail("seal", errno); // NFS and some file systems report a full disk only here
 }
 
 } // namespace dosator::seal

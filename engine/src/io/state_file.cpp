@@ -18,25 +18,20 @@ const std::set<std::string> state_reserved{"format", "format_version", "time", "
 
 // ---- writing ----------------------------------------------------------------------------------------------
 
-// One column at a time, so that the temporary beside the histories is one column (a Vec3 per entry), not
-// all three: a state is written while the simulation holds its own copy, at the run's memory peak.
+// Column by column, each written block by block (h5::Group::write_blocks): the temporary beside the
+// histories is one block of 512 KiB, not a column (24 B per entry for the spring): a state is written while
+// the simulation holds its own copy, at the run's memory peak.
 void write_history(const h5::Group& g, const std::vector<ContactHistory>& h) {
-  {
-    std::vector<Vec3> spring(h.size());
-    for (std::size_t k = 0; k < h.size(); ++k)
-      spring[k] = h[k].spring;
-    g.write("spring", spring);
-  }
-  {
-    std::vector<double> delta_max(h.size());
-    for (std::size_t k = 0; k < h.size(); ++k)
-      delta_max[k] = h[k].delta_max;
-    g.write("delta_max", delta_max);
-  }
-  std::vector<std::uint8_t> sliding(h.size());
-  for (std::size_t k = 0; k < h.size(); ++k)
-    sliding[k] = h[k].sliding;
-  g.write("sliding", sliding);
+  auto column = [&](const char* name, auto member) {
+    using T = std::decay_t<decltype(std::declval<ContactHistory>().*member)>;
+    g.write_blocks<T>(name, h.size(), [&](std::size_t first, std::vector<T>& block) {
+      for (std::size_t k = 0; k < block.size(); ++k)
+        block[k] = h[first + k].*member;
+    });
+  };
+  column("spring", &ContactHistory::spring);
+  column("delta_max", &ContactHistory::delta_max);
+  column("sliding", &ContactHistory::sliding);
 }
 
 // The writers below take the state as const (write_state(const State&)) or as their own
@@ -107,30 +102,28 @@ struct SimulationView {
 
 // ---- reading ----------------------------------------------------------------------------------------------
 
-// Column by column into the histories, each column freed before the next is read (as write_history).
+// Column by column into the histories, each column read block by block (h5::Dataset::read_blocks): beside
+// the histories only one block of 512 KiB, never a whole column (the spring's is 24 B per entry).
 std::vector<ContactHistory> read_history(const h5::Group& g) {
-  std::vector<ContactHistory> h;
-  auto check_length = [&](const char* name, std::size_t n) {
-    if (n != h.size())
-      g.fail(std::string(name) + " has " + std::to_string(n) + " entries, spring has " +
+  // Sized by the spring's rows (N x 3; any other shape is refused by its read_blocks below).
+  const std::vector<std::uint64_t> rows = g.open_dataset("spring").shape();
+  std::vector<ContactHistory> h(rows.size() == 2 ? rows[0] : 0);
+  auto column = [&](const char* name, auto member) {
+    using T = std::decay_t<decltype(std::declval<ContactHistory>().*member)>;
+    const h5::Dataset d = g.open_dataset(name);
+    const std::vector<std::uint64_t> shape = d.shape();
+    if (!shape.empty() && shape[0] != h.size())
+      g.fail(std::string(name) + " has " + std::to_string(shape[0]) + " entries, spring has " +
              std::to_string(h.size()));
+    d.read_blocks<T>([&](std::size_t first, const std::vector<T>& block) {
+      for (std::size_t k = 0; k < block.size(); ++k)
+        h[first + k].*member = block[k];
+    });
   };
-  {
-    const std::vector<Vec3> spring = g.open_dataset("spring").read_vec3();
-    h.resize(spring.size());
-    for (std::size_t k = 0; k < h.size(); ++k)
-      h[k].spring = spring[k];
-  }
-  {
-    const std::vector<double> delta_max = g.open_dataset("delta_max").read_double();
-    check_length("delta_max", delta_max.size());
-    for (std::size_t k = 0; k < h.size(); ++k)
-      h[k].delta_max = delta_max[k];
-  }
-  const std::vector<std::uint8_t> sliding = g.open_dataset("sliding").read_uint8();
-  check_length("sliding", sliding.size());
-  for (std::size_t k = 0; k < h.size(); ++k)
-    h[k].sliding = sliding[k];
+  column("spring", &ContactHistory::spring);
+  column("delta_max", &ContactHistory::delta_max);
+  column("sliding", &ContactHistory::sliding);
+  h5::release_free_memory(); // HDF5's chunk buffers of these reads: not resident beside the next ones
   return h;
 }
 
@@ -288,6 +281,8 @@ Simulation::State read_state(const std::filesystem::path& path, std::map<std::st
     s.particles = read_particles(f);
     s.list = read_neighbour_list(f);
     s.wall_history = read_wall_history(f);
+    h5::release_free_memory(); // the file's caches and chunk buffers: not resident beside the state
+    h5::release_free_memory(); // the chunk buffers and the file's caches: not resident beside the state
   } catch (const h5::Error& e) {
     throw InputError(e.what());
   }

@@ -1,5 +1,7 @@
 #include "dosator/process/bed_file.hpp"
 
+#include "dosator/process/memory_report.hpp"
+
 #include "dosator/error.hpp"
 #include "dosator/io/state_file.hpp"
 #include "dosator/process/bed.hpp"
@@ -74,6 +76,7 @@ BedFile read_bed_file(const std::filesystem::path& path) {
   Attributes a{path, {}, {}};
   BedFile b;
   b.state = read_state(path, &a.text, &a.numbers);
+  memory_phase("bed file: state read");
   b.box_x = a.take_positive("box_x");
   b.box_y = a.take_positive("box_y");
   b.bed_height = a.take_positive("bed_height");
@@ -94,6 +97,7 @@ BedFile read_bed_file(const std::filesystem::path& path) {
   b.other_text = std::move(a.text);
   b.other_numbers = std::move(a.numbers);
   check_particles(b.state.particles, bed_particle_limits(b, true), path.string());
+  memory_phase("bed file: checked");
   return b;
 }
 

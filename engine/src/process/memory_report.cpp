@@ -1,11 +1,10 @@
 #include "dosator/process/memory_report.hpp"
 
+#include "dosator/io/hdf5.hpp"
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 #include <sys/resource.h>
 
 namespace dosator {
@@ -24,9 +23,7 @@ std::string peak_memory_line(std::size_t particles) {
 }
 
 void release_free_memory() {
-#if defined(__GLIBC__)
-  malloc_trim(0);
-#endif
+  h5::release_free_memory();
 }
 
 namespace {

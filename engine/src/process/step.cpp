@@ -63,7 +63,9 @@ Simulation step_simulation(const StepConfig& c, BedFile& bed) {
   settings.skin = bed.state.list.skin;
   settings.threads = c.threads;
   Simulation sim = make_bed_simulation(c.model, particles, floor, bed.box_x, bed.box_y, settings);
+  memory_phase("step: simulation made");
   sim.restore(std::move(bed.state));
+  memory_phase("step: state restored");
   sim.reevaluate_forces(); // this model, no drag; the springs do not advance
   return sim;
 }
@@ -103,6 +105,7 @@ StepResult step_bed(const StepConfig& c, const std::filesystem::path& bed_path,
                     const std::filesystem::path& out) {
   if (c.steps < 0) throw InputError("step: --steps must be >= 0");
   require_positive(c.dt, "step", "dt");
+  memory_phase("step: start");
   BedFile bed = read_bed_file(bed_path);
   memory_phase("step: bed read");
   if (bed.state.particles.size() == 0) throw InputError(bed_path.string() + ": the bed has no particles");

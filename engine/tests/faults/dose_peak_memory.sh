@@ -3,10 +3,11 @@
 # particle)" line as `dosator step` (the process's peak resident memory; Y = X / N for the N particles of
 # its "dose:" line, up to the printed rounding), and a dose with checkpoints stays within what the
 # accounting allows above a `dosator step` of the same bed (same program floor, same state read):
-#   the tube's histories (sparse: a few entries); one checkpoint being written: HDF5's in-memory file, which
-#   the core driver grows in zero-filled 4 MiB blocks (io/hdf5.cpp), ceil(S / 4 MiB) x 4 MiB for a
-#   checkpoint file of S bytes, the copy of its image when it is sealed (S) and one wall slot made dense
-#   (< S); and 3 MB for the trace, HDF5's metadata caches and the allocator's slack.
+#   the tube's histories (sparse: a few entries); one checkpoint being written straight to its file
+#   (io/hdf5.cpp: no file image in memory): one wall slot made dense (40 B per particle), one 512 KiB block of
+#   a column, and HDF5's write caches and chunk buffers; with the trace and the allocator's slack 3.5 MB.
+# Measured 2.8 MB above the step; main 3bd7960, which built each checkpoint in memory and copied its image
+# (a 4 MiB block at least, and the image twice), 6.5 MB. Margin 0.7 MB.
 # A checkpoint that copied the state first would add the state once more (< S here, so only the line is
 # tested against that on this small bed; bench/RESULTS.md has the numbers of a 75k-particle bed).
 # Usage: bash dose_peak_memory.sh DOSATOR SCRATCH_DIR
@@ -40,8 +41,6 @@ awk -v mb="$mb" -v per="$per" -v n="$n" 'BEGIN {
       d = mb * 1e6 - per * n; if (d < 0) d = -d
       exit !(mb > 1 && d <= 0.05e6 + 0.5 * n) }' ||
   fail "'$line' does not match $n particles or is below 1 MB"
-awk -v mb="$mb" -v step="$step_mb" -v s="$checkpoint_bytes" 'BEGIN {
-      block = 4 * 1048576; blocks = int((s + block - 1) / block)
-      exit !(mb * 1e6 <= step * 1e6 + blocks * block + 2 * s + 3e6 + 0.1e6) }' ||
-  fail "dose peak $mb MB above the step's $step_mb MB + the checkpoint's (S = $checkpoint_bytes B) + 3 MB"
+awk -v mb="$mb" -v step="$step_mb" -v n="$n" 'BEGIN { exit !(mb * 1e6 <= step * 1e6 + 40 * n + 3.5e6) }' ||
+  fail "dose peak $mb MB above the step's $step_mb MB + a dense wall slot + 3.5 MB"
 echo "dose peak $mb MB, step peak $step_mb MB, checkpoint $checkpoint_bytes B"

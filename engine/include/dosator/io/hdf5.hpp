@@ -34,6 +34,11 @@ public:
 // every File and its objects have been closed (a check for handle leaks).
 std::int64_t open_object_count();
 
+// Gives the blocks HDF5 keeps in its free lists back to the heap (H5garbage_collect) and the heap's free
+// pages back to the system (glibc's malloc_trim; nothing elsewhere). Called between the columns of a file
+// being read (state_file.cpp) and by release_free_memory (process/memory_report.hpp).
+void release_free_memory();
+
 // Owns one HDF5 identifier (file, group, dataset, attribute, dataspace, datatype or property list) and
 // closes it with the matching H5?close in the destructor. Move-only. `file` and `object` are kept for
 // messages only.
@@ -101,6 +106,14 @@ public:
   // std::int64_t, std::uint64_t, std::uint32_t, std::uint16_t, std::uint8_t, Vec3.
   template <class T>
   std::vector<T> read() const;
+  // The same checks as read<T>(), then the rows handed to `each` block by block, in order, with the index
+  // of each block's first row: blocks of block_bytes (the chunks as written), so that a large column is
+  // never whole in memory beside what it is copied into. Returns the number of rows.
+  template <class T>
+  std::size_t
+  read_blocks(const std::function<void(std::size_t first, const std::vector<T>& block)>& each) const;
+
+  static constexpr std::size_t block_bytes = std::size_t{1} << 19; // 512 KiB, = the chunk size of write
 };
 
 extern template std::vector<double> Dataset::read<double>() const;
@@ -110,6 +123,10 @@ extern template std::vector<std::uint32_t> Dataset::read<std::uint32_t>() const;
 extern template std::vector<std::uint16_t> Dataset::read<std::uint16_t>() const;
 extern template std::vector<std::uint8_t> Dataset::read<std::uint8_t>() const;
 extern template std::vector<Vec3> Dataset::read<Vec3>() const;
+extern template std::size_t
+Dataset::read_blocks<double>(const std::function<void(std::size_t, const std::vector<double>&)>&) const;
+extern template std::size_t Dataset::read_blocks<std::uint8_t>(
+    const std::function<void(std::size_t, const std::vector<std::uint8_t>&)>&) const;
 
 class Group : public Object {
 public:
@@ -133,25 +150,41 @@ public:
   Dataset write(const std::string& name, const std::vector<Vec3>& v) const;
 
   static constexpr std::size_t compression_threshold = 512; // elements (N x 3 counts 3 N)
+  // The same dataset as write(name, v) for a v of `rows` elements, filled block by block: `fill` gets the
+  // index of the block's first row and the block (sized, to be filled), in order; blocks of
+  // Dataset::block_bytes, so that a column made from other data is never whole in memory.
+  template <class T>
+  Dataset write_blocks(const std::string& name, std::size_t rows,
+                       const std::function<void(std::size_t first, std::vector<T>& block)>& fill) const;
 };
+
+extern template std::size_t
+Dataset::read_blocks<Vec3>(const std::function<void(std::size_t, const std::vector<Vec3>&)>&) const;
+extern template Dataset
+Group::write_blocks<double>(const std::string&, std::size_t,
+                            const std::function<void(std::size_t, std::vector<double>&)>&) const;
+extern template Dataset
+Group::write_blocks<std::uint8_t>(const std::string&, std::size_t,
+                                  const std::function<void(std::size_t, std::vector<std::uint8_t>&)>&) const;
+extern template Dataset
+Group::write_blocks<Vec3>(const std::string&, std::size_t,
+                          const std::function<void(std::size_t, std::vector<Vec3>&)>&) const;
 
 // An HDF5 file; as an Object/Group it is its root group "/".
 class File : public Group {
 public:
   File() = default;
-  // Creates a new, empty file in memory (HDF5's core driver) with a seal::block_size user block; `name`
-  // names it in messages. Nothing reaches the disk here: write_hdf5_atomically writes the sealed image with
-  // plain write(2), so that a full disk is one clean error and never a failing H5Fclose (after which HDF5
-  // 1.10 keeps a half-closed file that crashes the library's shutdown at exit, in H5F__close_cb).
-  static File create(const std::string& name);
+  // Creates a new, empty file at `on_disk` (truncated if it exists; HDF5's POSIX sec2 driver: written as
+  // it is built, never held whole in memory) with a seal::block_size user block, which HDF5 leaves zero;
+  // `name` names it in messages. write_hdf5_atomically creates it at a temporary path, closes it and seals
+  // it (seal::seal_file) before it is renamed.
+  static File create(const std::filesystem::path& on_disk, const std::string& name);
   // Opens a sealed file read-only. The seal (seal.hpp) is checked with plain file I/O first: a file that is
   // damaged, truncated, not sealed or not HDF5 is refused (Error naming the file and the reason) before the
   // HDF5 library parses any of it.
   static File open(const std::filesystem::path& path);
   // Opens a plain HDF5 file that has no seal (for `dosator seal`); Error if it has one or is not HDF5.
   static File open_unsealed(const std::filesystem::path& path);
-  // The bytes of a file made by create(), which is closed (every object of it must be closed before).
-  std::vector<unsigned char> close_to_image();
   using Group::Group;
 };
 
@@ -172,10 +205,11 @@ seal::Verdict seal_verdict(const std::filesystem::path& path);
 } // namespace h5
 
 // Writes a sealed HDF5 file atomically (replace_file_atomically, atomic_file.hpp): `write` fills a new file
-// in memory (File::create), which is closed, sealed (seal.hpp) and written to a temporary path, flushed to
-// disk and renamed over `path`. On any exception -- std::runtime_error "<path>: cannot write <temporary>: No
-// space left on device" for a full disk -- the temporary file is removed, `path` is untouched and the
-// exception propagates. All handles opened by `write` must be closed when it returns.
+// created at a temporary path next to `path` (File::create), which is closed, sealed in place (seal.hpp: the
+// content read back in fixed pieces, the seal written into the user block), flushed to disk and renamed
+// over `path`. On any exception -- an h5::Error "... (HDF5: ... No space left on device ...)" for a full
+// disk -- the temporary file is removed, `path` is untouched and the exception propagates. All handles
+// opened by `write` must be closed when it returns.
 void write_hdf5_atomically(const std::filesystem::path& path, const std::function<void(h5::File&)>& write);
 
 // `dosator seal`: a plain HDF5 file at `path` is read object by object (read_every_object), rewritten

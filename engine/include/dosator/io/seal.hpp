@@ -15,7 +15,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
-#include <vector>
 
 namespace dosator::seal {
 
@@ -37,15 +36,11 @@ struct Verdict {
 // cannot be read.
 Verdict check(const std::filesystem::path& path);
 
-// Fills the first block_size bytes of `image` (an HDF5 file image created with a block_size user block,
-// which HDF5 leaves zero) with the seal of the bytes after them. std::invalid_argument if `image` is
-// shorter than block_size or its user block is not zero.
-void seal_image(std::vector<unsigned char>& image);
-
-// Writes `bytes` to `path` (created or truncated) with write(2), retrying short writes; `display` names the
-// file in messages. std::runtime_error "<display>: cannot write <path>: <strerror>" on any failure (a full
-// disk, a file size limit), after which the partial file is left for the caller to remove.
-void write_bytes(const std::filesystem::path& path, const std::vector<unsigned char>& bytes,
-                 const std::string& display);
+// Seals the file at `path` in place: an HDF5 file written with a block_size user block, which HDF5 leaves
+// zero. Its content (the bytes after the block) is digested by reading the file back in fixed 1 MiB pieces,
+// then the seal is written into the block with pwrite(2); nothing is flushed (the caller's fsync does).
+// `display` names the file in messages: std::runtime_error "<display>: cannot seal <path>: <strerror>" when
+// it cannot be read or written, std::invalid_argument if the block is not zero.
+void seal_file(const std::filesystem::path& path, const std::string& display);
 
 } // namespace dosator::seal

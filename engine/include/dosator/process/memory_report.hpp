@@ -13,9 +13,10 @@ double peak_resident_bytes();
 // dose` print at their end).
 std::string peak_memory_line(std::size_t particles);
 
-// Gives the heap's free memory back to the system (glibc's malloc_trim; nothing elsewhere). After a file is
-// read, its freed column buffers stay resident in the heap otherwise, and the large buffers allocated later
-// (a checkpoint's file image) are mapped beside them instead of reusing them: the run's peak would hold both.
+// Gives the heap's free memory back to the system (h5::release_free_memory: HDF5's free lists, then glibc's
+// malloc_trim). After a file is read, its freed buffers stay resident in the heap otherwise, and the buffers
+// allocated later (a checkpoint's) are mapped beside them instead of reusing them: the run's peak would
+// hold both.
 void release_free_memory();
 
 // With DOSATOR_MEMORY_PHASES set (any value): one line on stderr, "memory phase <name>: rss X MB, peak Y MB"
