@@ -108,7 +108,7 @@ fs::path stored_trace(const Suite& suite, const RunEntry& e, const std::string& 
 }
 
 fs::path finished_trace(const Suite& suite, const RunEntry& e, const fs::path& work) {
-  const fs::path in_work = work / "traces" / (e.name + ".h5");
+  fs::path in_work = work / "traces" / (e.name + ".h5");
   if (complete_trace(in_work)) return in_work;
   return stored_trace(suite, e, configuration_text(e.config, {}));
 }
