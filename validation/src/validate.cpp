@@ -204,8 +204,15 @@ void store_finished(const Suite& suite, const std::vector<RunEntry>& runs, const
     if (t.is_bed || (t.state != TaskState::done && t.state != TaskState::reused)) continue;
     const auto e =
         std::find_if(runs.begin(), runs.end(), [&](const RunEntry& r) { return r.name == t.name; });
-    if (e != runs.end() && store_trace(suite, *e, t.output, tasks[t.dependency].output))
-      std::printf("stored %s\n", (suite.store_dir / (t.name + ".h5")).c_str());
+    if (e == runs.end()) continue;
+    // The run is finished and its trace is in the work folder either way: a store that cannot be written
+    // (an installed, read-only validation folder; a full disk) is said, not a failure of the run.
+    try {
+      if (store_trace(suite, *e, t.output, tasks[t.dependency].output))
+        std::printf("stored %s\n", (suite.store_dir / (t.name + ".h5")).c_str());
+    } catch (const std::exception& x) {
+      std::printf("warning: %s not stored in %s: %s\n", t.name.c_str(), suite.store_dir.c_str(), x.what());
+    }
   }
 }
 

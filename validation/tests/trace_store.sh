@@ -7,7 +7,8 @@
 #     final mass of validation/reference/ci/run01_luding.h5, which validation.ci holds bitwise), and the bed
 #     table's row from the summary (5 x 5 mm box, bulk density as the bed had it);
 #  3. a stored trace of another configuration (a changed run file) does not stand for the run: planned again;
-#  4. a manifest with both a reference and a store is refused (exit 2, naming both keys).
+#  4. a manifest with both a reference and a store is refused (exit 2, naming both keys);
+#  5. a store that cannot be written does not fail the finished run: a warning names it (exit 0).
 # Usage: trace_store.sh DOSATOR VALIDATION_DIR WORK
 set -uo pipefail
 dosator=$1
@@ -73,4 +74,13 @@ manifest $'store = "store"\nreference = "ref"'
 rc=$?
 [[ $rc -eq 2 ]] || fail "reference + store: exit $rc, expected 2"
 grep -q '"reference" and "store" exclude each other' "$top/both.log" || fail "reference + store: $(cat "$top/both.log")"
-echo "trace_store: stored, reported from the store on a new work folder, stale traces replanned, reference + store refused"
+# 5. a store that cannot be written (here a regular file where its folder should be): the run still
+#    succeeds, and validate says what was not stored
+printf 'not a folder\n' >"$top/storefile"
+manifest 'store = "storefile"'
+"$dosator" "${args[@]}" --work "$top/work5" >"$top/unwritable.log" 2>&1
+rc=$?
+[[ $rc -eq 0 ]] || fail "unwritable store: exit $rc, expected 0: $(tail -5 "$top/unwritable.log")"
+grep -q "^warning: run01_luding not stored in $top/storefile: " "$top/unwritable.log" ||
+  fail "unwritable store: no warning: $(tail -5 "$top/unwritable.log")"
+echo "trace_store: stored, reported from the store on a new work folder, stale traces replanned, reference + store refused, an unwritable store warned about"
