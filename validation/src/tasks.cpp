@@ -83,11 +83,11 @@ std::string log_tail(const fs::path& log, std::size_t lines) {
   return out;
 }
 
-bool written_from(const fs::path& output, const std::string& config) {
+bool written_from(const fs::path& output, const std::string& config, const char* attribute) {
   if (!fs::exists(output)) return false;
   try {
     const h5::File f = h5::File::open(output);
-    return f.has_attribute("config") && same_configuration(f.string_attribute("config"), config);
+    return f.has_attribute(attribute) && same_configuration(f.string_attribute(attribute), config);
   } catch (const std::exception&) {
     return false;
   }

@@ -37,8 +37,10 @@ bool wait_succeeded(pid_t pid);
 std::string log_tail(const std::filesystem::path& log, std::size_t lines);
 
 // True if `output` (a bed or trace file) exists and was written from this configuration (same keys and
-// values, comments and number layout aside: same_configuration, io/config.hpp).
-bool written_from(const std::filesystem::path& output, const std::string& config);
+// values, comments and number layout aside: same_configuration, io/config.hpp), as its root attribute
+// `attribute` records it ("config"; a dose trace also records its bed's as "bed_config").
+bool written_from(const std::filesystem::path& output, const std::string& config,
+                  const char* attribute = "config");
 // A dose's trace is complete once its checkpoint is gone (the dose removes it at the end) and it is not
 // marked "partial".
 bool complete_trace(const std::filesystem::path& trace);

@@ -3,7 +3,6 @@
 #include "dosator/error.hpp"
 #include "dosator/io/atomic_file.hpp"
 #include "dosator/io/config.hpp"
-#include "dosator/io/hdf5.hpp"
 #include "dosator/process/bed_file.hpp"
 #include "tasks.hpp"
 
@@ -89,14 +88,7 @@ BedInfo read_summary(const fs::path& file, const BedEntry& b) {
 // no bed beside it, so its own record of the bed's configuration (attribute bed_config, process/dose.cpp)
 // must be the suite's bed as it is now.
 bool from_suite_bed(const fs::path& trace, const Suite& suite, const RunEntry& e) {
-  try {
-    const h5::File f = h5::File::open(trace);
-    return f.has_attribute("bed_config") &&
-           same_configuration(f.string_attribute("bed_config"),
-                              configuration_text(suite.bed(e.bed).config, {}));
-  } catch (const std::exception&) {
-    return false;
-  }
+  return written_from(trace, configuration_text(suite.bed(e.bed).config, {}), "bed_config");
 }
 
 } // namespace
