@@ -7,8 +7,8 @@
 #
 # Needs build/engine/dosator (ci/build.sh) and the Debian packages liggghts and openmpi-bin; installs nothing.
 # Beds: --luding-bed / --hertz-bed (or LUDING_BED / HERTZ_BED), else WORK/bed_<model>.h5, built when missing
-# from validation/runs/full/bed_<model>_h5_box8.toml in a 6 x 6 mm box (the thesis-scale h = 5 mm bed of
-# 42,124 Luding particles that every comparison in bench/RESULTS.md used: about 20 minutes each on 2 cores).
+# from validation/runs/full/bed_<model>_h5_box4p5.toml in a 6 x 6 mm box (the thesis-scale h = 5 mm bed of
+# 42,124 Luding particles, = the full suite's bed_luding_h5_box6 of runs 7 and 8 that every comparison in bench/RESULTS.md used: about 20 minutes each on 2 cores).
 #
 # Both codes start from the same state: the bed is exported as a LIGGGHTS data file and imported back, so
 # dosator steps exactly the positions, radii and velocities LIGGGHTS reads, without contact history (a data
@@ -192,7 +192,7 @@ for m in $models; do
   mkdir -p "$dir"
   bed=$luding_bed
   [[ $m == hertz ]] && bed=$hertz_bed
-  toml=$root/validation/runs/full/bed_${m}_h5_box8.toml
+  toml=$root/validation/runs/full/bed_${m}_h5_box4p5.toml
   if [[ -z $bed ]]; then
     bed=$work/bed_$m.h5
     if [[ ! -f $bed ]]; then

@@ -42,13 +42,20 @@ PARTICLES_PER_MM3 = 230.0                         # thesis PSD at solid fraction
 # Scales. length_scale multiplies the bed height h and the chamber length cl (d, z_e, n unchanged);
 # psd_scale multiplies every particle diameter. See validation/README.md for the reasoning.
 # box_margin_mm: the periodic box of a run is its outer tube diameter + 2 x margin, rounded up to 0.5 mm
-# (None: the fixed box_mm for every run). bed_dt: the time step of bed creation, dt that of the dosing runs.
+# (None: the fixed box_mm for every run); a dict maps the bed height h [mm] to its margin. bed_dt: the time step of bed creation, dt that of the dosing runs.
 SCALES = {
     "full": {
-        "psd_scale": 1, "box_margin_mm": 2.75, "length_scale": 1.0, "bed_dt": 1e-7, "dt": 2e-7,
+        "psd_scale": 1,
+        # The margin from the evidence of validation/sensitivity/README.md ("Box"): at h = 5 mm runs 1 and 8
+        # give the same dosed mass (within the bed-to-bed scatter) at 1.0 mm as at 2.75 mm, and 0.5 mm is
+        # biased (+5 % final, +10 % bottom); so 1.0 mm there (boxes 4.5 and 6 mm, a third of the particles).
+        # The tall beds (h = 10, 12.5 mm) keep 2.75 mm until a tall-bed run in two boxes shows the same
+        # (issue 17 item 2): more powder is displaced there and it has further to go.
+        "box_margin_mm": {5.0: 1.0, 10.0: 2.75, 12.5: 2.75}, "length_scale": 1.0, "bed_dt": 1e-7, "dt": 2e-7,
         "output_every": 500, "checkpoint_minutes": 10, "reuse": True,
-        "why": "thesis scale: thesis PSD; periodic box per tube: outer diameter + 2 x 2.75 mm (8, 9, 9.5 mm for "
-               "d = 1.9, 2.8, 3.4 mm; box-size runs in validation/sensitivity/); dt = 2e-7 s for dosing "
+        "why": "thesis scale: thesis PSD; periodic box per tube and bed height: outer diameter + 2 x 1.0 mm at h = "
+               "5 mm (4.5, 6 mm for d = 1.9, 3.4 mm), + 2 x 2.75 mm at h = 10, 12.5 mm (8, 9, 9.5 mm for d = 1.9, "
+               "2.8, 3.4 mm) until a tall bed is checked (box-size runs in validation/sensitivity/); dt = 2e-7 s for dosing "
                "(dt run: 1e-7 s within the bed-to-bed scatter), 1e-7 s for bed creation",
     },
     "ci": {
@@ -77,12 +84,13 @@ def dec(x, exp):
     return "%se%d" % (repr(float(x)).rstrip("0").rstrip(".") if x != int(x) else "%d" % x, exp)
 
 
-def box_mm(scale, d_mm):
-    """Side of the periodic box [mm] for a tube of inner diameter d_mm at this scale."""
+def box_mm(scale, d_mm, h_mm):
+    """Side of the periodic box [mm] for a tube of inner diameter d_mm in a bed of height h_mm at this scale."""
     s = SCALES[scale]
     if s["box_margin_mm"] is None:
         return s["box_mm"]
-    return math.ceil((d_mm + 2 * WALL * 1e3 + 2 * s["box_margin_mm"]) * 2 - 1e-9) / 2
+    margin = s["box_margin_mm"][h_mm]
+    return math.ceil((d_mm + 2 * WALL * 1e3 + 2 * margin) * 2 - 1e-9) / 2
 
 
 def bed_name(scale, model, h_mm, box):
@@ -172,7 +180,7 @@ def estimate(scale, row):
     """(particles, steps) of one run: box area x h x particle density, duration / dt."""
     s = SCALES[scale]
     h = row["h_mm"] * 1e-3 * s["length_scale"]
-    particles = box_mm(scale, row["d_mm"]) ** 2 * (h * 1e3) * PARTICLES_PER_MM3 / s["psd_scale"] ** 3
+    particles = box_mm(scale, row["d_mm"], row["h_mm"]) ** 2 * (h * 1e3) * PARTICLES_PER_MM3 / s["psd_scale"] ** 3
     steps = duration(row["n_cph"], h) / s["dt"]
     return particles, steps
 
@@ -216,7 +224,7 @@ def suite(name, scale, models, rows):
     beds_needed = []
     for model in models:
         for row in rows:
-            key = (model, row["h_mm"], box_mm(scale, row["d_mm"]))
+            key = (model, row["h_mm"], box_mm(scale, row["d_mm"], row["h_mm"]))
             if key not in beds_needed:
                 beds_needed.append(key)
     total = 0.0
@@ -234,7 +242,7 @@ def suite(name, scale, models, rows):
             particles, steps = estimate(scale, row)
             total += particles * steps
             lines += ["[[run]]", 'name = "%s"' % rname, "table4_run = %d" % row["run"], 'model = "%s"' % model,
-                      'bed = "%s"' % bed_name(scale, model, row["h_mm"], box_mm(scale, row["d_mm"])),
+                      'bed = "%s"' % bed_name(scale, model, row["h_mm"], box_mm(scale, row["d_mm"], row["h_mm"])),
                       'config = "%s.toml"' % rname,
                       "estimated_particles = %d" % round(particles), "estimated_steps = %d" % round(steps), ""]
     lines.insert(7, "# estimated cost: %.3g particle-steps in all" % total)

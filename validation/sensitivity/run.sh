@@ -50,13 +50,17 @@ dose_job() { # name run-config bed [--set ...]
 }
 export -f bed_job dose_job
 
-# The full suite's 8 mm bed (h = 5 mm, Luding) serves run 8 at 8 mm.
-if [ ! -e "$WORK/bed_luding_h5_box8.h5" ] && [ -f "$WORK_FULL/beds/bed_luding_h5_box8.h5" ]; then
-  ln -s "$WORK_FULL/beds/bed_luding_h5_box8.h5" "$WORK/bed_luding_h5_box8.h5"
-fi
+# The full suite's 4.5 and 6 mm beds (h = 5 mm, Luding; since 2026-12-23) are this study's 4.5 and 6 mm
+# beds (the same configuration: only the box differs between the suite's h = 5 mm files, and it is set here).
+for b in "bed_luding_h5_box45 bed_luding_h5_box4p5" "bed_luding_h5_box6 bed_luding_h5_box6"; do
+  set -- $b
+  if [ ! -e "$WORK/$1.h5" ] && [ -f "$WORK_FULL/beds/$2.h5" ]; then
+    ln -s "$WORK_FULL/beds/$2.h5" "$WORK/$1.h5"
+  fi
+done
 
 # Stage 1: beds (all from the suite's h = 5 mm bed configurations, box and v_set set here).
-L=bed_luding_h5_box8.toml H=bed_hertz_h5_box8.toml
+L=bed_luding_h5_box4p5.toml H=bed_hertz_h5_box4p5.toml
 printf '%s\n' \
   "bed_luding_h5_box45 $L 0.8 4.5" \
   "bed_luding_box2_v0.8 $L 0.8 2" \

@@ -162,18 +162,20 @@ TEST(Suite, BedEstimateMatchesAMeasuredBed) {
   EXPECT_NEAR(b.estimated_particles / 87414.0, 1.0, 0.05);
 }
 
-// The full suite's box per tube (validation/README.md, "Scales"; sensitivity/README.md): every run's bed box
-// is its outer tube diameter + 2 x 2.75 mm (the margin run 1 has in the 8 mm box of the box study), rounded
-// up to 0.5 mm, square; the doses run at the dt of the dt study (2e-7 s), the beds at 1e-7 s.
+// The full suite's box per tube and bed height (validation/README.md, "Scales"; sensitivity/README.md, "Box"):
+// every run's bed box is its outer tube diameter + 2 x margin, rounded up to 0.5 mm, square; the margin is
+// 1.0 mm at h = 5 mm (runs 1 and 8 converged there against 2.75 mm) and 2.75 mm for the taller beds, which no
+// box run has checked; the doses run at the dt of the dt study (2e-7 s), the beds at 1e-7 s.
 TEST(Manifest, FullSuiteBoxPerTubeAndTimeSteps) {
   const Suite s = load_suite(suite_manifest(validation_dir, "full"));
-  const double margin = 2.75e-3, step = 0.5e-3;
+  const double step = 0.5e-3;
   std::set<double> boxes;
   for (const RunEntry& r : s.runs) {
     ConfigReader run(r.config, {});
     ConfigReader bed(s.bed(r.bed).config, {});
     const double outer = run.number("tube.inner_diameter", 0) + 2 * run.number("tube.wall_thickness", 0);
     const double box_x = bed.number("box.size_x", 0), box_y = bed.number("box.size_y", 0);
+    const double margin = bed.number("bed.height", 0) <= 5e-3 ? 1.0e-3 : 2.75e-3;
     EXPECT_EQ(box_x, box_y) << r.bed;
     EXPECT_GE(box_x, outer + 2 * margin - 1e-12) << r.name << " in " << r.bed;
     EXPECT_LT(box_x, outer + 2 * margin + step) << r.name << " in " << r.bed;
@@ -182,7 +184,8 @@ TEST(Manifest, FullSuiteBoxPerTubeAndTimeSteps) {
     EXPECT_EQ(bed.number("dt", 0), 1e-7) << r.bed;
     boxes.insert(box_x);
   }
-  EXPECT_EQ(boxes, (std::set<double>{8e-3, 9e-3, 9.5e-3})); // d = 1.9, 2.8, 3.4 mm (Table 4)
+  // h = 5 mm: d = 1.9, 3.4 mm; h = 10, 12.5 mm: d = 1.9, 2.8, 3.4 mm (Table 4)
+  EXPECT_EQ(boxes, (std::set<double>{4.5e-3, 6e-3, 8e-3, 9e-3, 9.5e-3}));
 }
 
 TEST(Manifest, SyntheticManifestAndErrors) {
