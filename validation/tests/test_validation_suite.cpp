@@ -1,8 +1,8 @@
 // Unit tests of the validation machinery (label unit): Table 4 arithmetic against the thesis' own columns,
 // the suite manifest reader (the committed manifests and synthetic ones), the run selection, and the trace
 // comparison on tiny synthetic traces.
-#include "dosator/io/config.hpp"
 #include "dosator/error.hpp"
+#include "dosator/io/config.hpp"
 #include "dosator/io/trace_file.hpp"
 #include "dosator/validation/validation.hpp"
 
@@ -148,24 +148,25 @@ TEST(Manifest, CommittedSuitesAreComplete) {
   }
 }
 
-// The plan's bed estimate against a measured bed (validation/report/NOTES.md; recreated 2026-12-22 with git
-// 3bd7960, the same bed to the printed digits): bed_luding_h5_box8 inserted 87,414 particles and settled
-// after 140,000 steps of 1e-7 s, 1.224e10 particle-steps. The estimate is the inserted column falling at
-// v_set plus 2 ms of relaxation (its one constant, read off the h = 5 mm Luding and Hertz beds, so this
-// guards the formula and the manifest, not an independent prediction); 15 %: the spread of the settling
-// times of this bed and the 9.5 mm one (14.0-14.6 ms) plus the fill factor's rounding of the inserted count
-// (1.166 measured, 1.2 taken).
+// The plan's bed estimate against a measured bed (validation/report/NOTES.md; made 2026-12-23 with git
+// 8799004, the same particle count as the 4.5 mm seed-8 bed of the box study, validation/sensitivity/):
+// bed_luding_h5_box4p5 inserted 27,659 particles and settled after 154,000 steps of 1e-7 s, 4.26e9
+// particle-steps. The estimate is the inserted column falling at v_set plus 2 ms of relaxation (its one
+// constant, read off the h = 5 mm Luding and Hertz beds of 8 mm, so this guards the formula and the manifest
+// in another box, not an independent prediction); 15 %: the spread of the settling times of the h = 5 mm
+// Luding beds (14.0-15.4 ms) plus the fill factor's rounding of the inserted count (1.163 measured, 1.2
+// taken).
 TEST(Suite, BedEstimateMatchesAMeasuredBed) {
   const Suite s = load_suite(suite_manifest(validation_dir, "full"));
-  const BedEntry& b = s.bed("bed_luding_h5_box8");
-  EXPECT_NEAR(b.estimated_cost() / (87414.0 * 140000.0), 1.0, 0.15);
-  EXPECT_NEAR(b.estimated_particles / 87414.0, 1.0, 0.05);
+  const BedEntry& b = s.bed("bed_luding_h5_box4p5");
+  EXPECT_NEAR(b.estimated_cost() / (27659.0 * 154000.0), 1.0, 0.15);
+  EXPECT_NEAR(b.estimated_particles / 27659.0, 1.0, 0.05);
 }
 
-// The full suite's box per tube and bed height (validation/README.md, "Scales"; sensitivity/README.md, "Box"):
-// every run's bed box is its outer tube diameter + 2 x margin, rounded up to 0.5 mm, square; the margin is
-// 1.0 mm at h = 5 mm (runs 1 and 8 converged there against 2.75 mm) and 2.75 mm for the taller beds, which no
-// box run has checked; the doses run at the dt of the dt study (2e-7 s), the beds at 1e-7 s.
+// The full suite's box per tube and bed height (validation/README.md, "Scales"; sensitivity/README.md,
+// "Box"): every run's bed box is its outer tube diameter + 2 x margin, rounded up to 0.5 mm, square; the
+// margin is 1.0 mm at h = 5 mm (runs 1 and 8 converged there against 2.75 mm) and 2.75 mm for the taller
+// beds, which no box run has checked; the doses run at the dt of the dt study (2e-7 s), the beds at 1e-7 s.
 TEST(Manifest, FullSuiteBoxPerTubeAndTimeSteps) {
   const Suite s = load_suite(suite_manifest(validation_dir, "full"));
   const double step = 0.5e-3;

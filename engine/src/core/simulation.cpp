@@ -308,31 +308,28 @@ void Simulation::pair_forces_fused(const std::vector<typename Law::Parameters>& 
   Particles& p = particles_;
   const FusedRows<Law> rows{p, list_, table, materials_.size(), box_.half_length(), box_.full_length(), dt};
   const NeighbourList& list = list_;
-  const std::size_t slabs = list.slab_count();
-  std::size_t touching = 0;
-  // Two phases: even slabs, then odd slabs. A slab's rows touch only its own and the next slab's
-  // particles, so slabs of one phase never write the same particle, and each particle's sum order is
-  // fixed by the list alone (bitwise identical results for any thread count). Static schedule: a thread
-  // gets the same block of slabs in both phases, i.e. about the particles it owns in the integration loops
-  // (sorted by x), so particle data stays in its core's cache (the measured gain over schedule(dynamic, 1):
-  // bench/RESULTS.md, "Static slab schedule").
-  for (std::size_t phase = 0; phase < 2; ++phase) {
-#pragma omp parallel for schedule(static) reduction(+ : touching)
-    for (std::size_t s = phase; s < slabs; s += 2) {
-      for (std::uint32_t i = list.slab_start[s]; i < list.slab_start[s + 1]; ++i) {
-        Vec3 fi{}, ti{};
-        touching += rows.row(
-            i, fi, ti,
-            [&](std::uint32_t, std::uint32_t j, const Vec3& f, const Vec3& tj) {
-              p.force[j] -= f;
-              p.torque[j] -= tj;
-            },
-            [](std::uint32_t) {});
-        p.force[i] += fi;
-        p.torque[i] += ti;
-      }
+  // Even slabs, then odd slabs: a slab's rows touch only its own and the next slab's particles, so slabs
+  // of one parity never write the same particle, and each particle's sum order is fixed by the list alone
+  // (bitwise identical results for any thread count). A thread owns a contiguous block of slabs, i.e. about
+  // the particles it owns in the integration loops (sorted by x), so particle data stays in its core's
+  // cache (the measured gain over schedule(dynamic, 1): bench/RESULTS.md, "Static slab schedule"); an odd
+  // slab waits for its two even neighbours only (core/slab_pipeline.hpp).
+  const std::size_t touching = slab_pipeline_.run(list, [&](std::size_t s, std::size_t) {
+    std::size_t count = 0;
+    for (std::uint32_t i = list.slab_start[s]; i < list.slab_start[s + 1]; ++i) {
+      Vec3 fi{}, ti{};
+      count += rows.row(
+          i, fi, ti,
+          [&](std::uint32_t, std::uint32_t j, const Vec3& f, const Vec3& tj) {
+            p.force[j] -= f;
+            p.torque[j] -= tj;
+          },
+          [](std::uint32_t) {});
+      p.force[i] += fi;
+      p.torque[i] += ti;
     }
-  }
+    return count;
+  });
   contact_count_ = touching;
   pair_contact_count_ = touching;
 }
@@ -373,26 +370,23 @@ void Simulation::pair_forces_fused_gather(const std::vector<typename Law::Parame
 void Simulation::pair_forces(const void* table, PairEvaluator evaluate, double dt) {
   Particles& p = particles_;
   const Vec3 half = box_.half_length(), full = box_.full_length();
-  const std::size_t slabs = list_.slab_count();
   const PairParticles view{p.velocity.data(), p.angular_velocity.data(), p.radius.data(), p.mass.data()};
   pair_scratch_.resize(static_cast<std::size_t>(omp_get_max_threads()));
-  std::size_t touching = 0;
-  // The phases and the schedule of pair_forces_fused; within a chunk: compact the touching entries,
-  // evaluate them (W at a time; contacts are independent there), then sum them in list order, so each
-  // particle's sums run in the fused loop's order.
-  for (std::size_t phase = 0; phase < 2; ++phase) {
-#pragma omp parallel for schedule(static) reduction(+ : touching)
-    for (std::size_t s = phase; s < slabs; s += 2) {
-      PairScratch& scratch = pair_scratch_[static_cast<std::size_t>(omp_get_thread_num())];
-      for_each_chunk(list_.row_start, list_.slab_start[s], list_.slab_start[s + 1],
-                     [&](std::uint32_t begin, std::uint32_t end) {
-                       const PairContacts contacts = compact_touching(begin, end, half, full, scratch);
-                       evaluate(contacts, view, list_.history.data(), table, dt);
-                       accumulate_rows(begin, end, scratch);
-                       touching += contacts.count;
-                     });
-    }
-  }
+  // The schedule of pair_forces_fused; within a chunk: compact the touching entries, evaluate them (W at a
+  // time; contacts are independent there), then sum them in list order, so each particle's sums run in the
+  // fused loop's order.
+  const std::size_t touching = slab_pipeline_.run(list_, [&](std::size_t s, std::size_t thread) {
+    PairScratch& scratch = pair_scratch_[thread];
+    std::size_t count = 0;
+    for_each_chunk(list_.row_start, list_.slab_start[s], list_.slab_start[s + 1],
+                   [&](std::uint32_t begin, std::uint32_t end) {
+                     const PairContacts contacts = compact_touching(begin, end, half, full, scratch);
+                     evaluate(contacts, view, list_.history.data(), table, dt);
+                     accumulate_rows(begin, end, scratch);
+                     count += contacts.count;
+                   });
+    return count;
+  });
   contact_count_ = touching;
   pair_contact_count_ = touching;
 }

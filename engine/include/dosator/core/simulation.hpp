@@ -7,6 +7,7 @@
 #include "dosator/core/pair_gather.hpp"
 #include "dosator/core/pair_kernels.hpp"
 #include "dosator/core/particles.hpp"
+#include "dosator/core/slab_pipeline.hpp"
 #include "dosator/core/wall_history.hpp"
 #include "dosator/core/walls.hpp"
 
@@ -170,6 +171,7 @@ private:
   std::vector<std::uint32_t> new_to_old_;
   PairKernels pair_kernels_ = pair_kernels(pair_path_from_environment());
   std::vector<PairScratch> pair_scratch_; // one per OpenMP thread
+  SlabPipeline slab_pipeline_;            // the slab schedule's loop (core/slab_pipeline.hpp)
   PairSchedule pair_schedule_ = pair_schedule_from_environment();
   PairGather pair_gather_; // the gather schedule's index (rebuilt with the list) and pass A's output
   bool prepared_ = false;
