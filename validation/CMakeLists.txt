@@ -77,6 +77,13 @@ add_test(NAME validation.study_small
                  ${CMAKE_CURRENT_BINARY_DIR}/study-small)
 set_tests_properties(validation.study_small PROPERTIES LABELS validation TIMEOUT 600 PROCESSORS 2)
 
+# The trace store of a study: a finished point is kept, stands for it on a new work folder (no bed made, the
+# same summary.csv), and not when its run, override or bed changed; an unwritable store is a warning.
+add_test(NAME validation.study_store
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/study_store.sh $<TARGET_FILE:dosator>
+                 ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/study-store)
+set_tests_properties(validation.study_store PROPERTIES LABELS validation TIMEOUT 300)
+
 # `dosator compare` on two committed ci references (seconds; validation/README.md "Comparing two traces").
 add_test(NAME validation.compare_ci_references
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/compare_ci_references.sh $<TARGET_FILE:dosator>

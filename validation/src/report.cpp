@@ -141,21 +141,15 @@ std::string plots_markdown(const ReportContents& c, const fs::path& program, con
   return plots_md.str();
 }
 
-// The store as the README names it: relative to the report when it lies below it (the committed layout),
-// else its absolute path.
-std::string store_name(const Suite& suite, const fs::path& report_dir) {
-  const fs::path rel = suite.store_dir.lexically_relative(fs::absolute(report_dir).lexically_normal());
-  return !rel.empty() && *rel.begin() != ".." ? rel.string() : suite.store_dir.string();
-}
-
 void write_readme(const fs::path& file, const Suite& suite, const fs::path& work, const std::string& table,
                   const ReportContents& c, const std::string& plots_md) {
   write_file_atomically(file, [&](std::ostream& out) {
     out << "# Validation report: suite " << suite.name << "\n\n"
         << "Written by `dosator validate --suite " << suite.name << "` (dosator " << version
         << ") from the traces in `" << work.string() << "`"
-        << (suite.store_dir.empty() ? std::string()
-                                    : " and its trace store `" + store_name(suite, file.parent_path()) + "`")
+        << (suite.store_dir.empty()
+                ? std::string()
+                : " and its trace store `" + store_name(suite.store_dir, file.parent_path()) + "`")
         << ". Thesis Table 4 (`validation/table4-validation.csv`); gap z_e = 0.6 mm in all runs; "
         << "this engine's mass is the chamber mass at the end of the withdrawal (last trace sample); "
            "deviation = "

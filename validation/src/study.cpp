@@ -7,6 +7,7 @@
 #include "dosator/io/atomic_file.hpp"
 #include "dosator/io/config.hpp"
 #include "dosator/io/trace_file.hpp"
+#include "study_store.hpp"
 #include "tasks.hpp"
 #include "text.hpp"
 
@@ -37,18 +38,24 @@ Settings settle(const SweepStudy& s, const StudyOptions& o) {
   return settle_jobs(o.work, fs::path("out/study") / s.name, o.report, o.program, o.jobs, o.threads, o.fresh);
 }
 
-std::string point_name(const SweepPoint& p) {
-  return "x_" + shortest_number(p.x);
+// The bed of point `k`: one per distinct set of bed overrides (points that do not change the bed share the
+// base bed), numbered in the order of the points (bed00, bed01, ...) whether or not the store answers the
+// points before it, so that a work folder's beds keep their names from one plan to the next.
+std::string bed_name(const SweepStudy& s, std::size_t k) {
+  std::vector<std::vector<std::string>> seen;
+  for (std::size_t i = 0; i <= k; ++i)
+    if (std::find(seen.begin(), seen.end(), s.points[i].bed_sets) == seen.end())
+      seen.push_back(s.points[i].bed_sets);
+  const auto it = std::find(seen.begin(), seen.end(), s.points[k].bed_sets);
+  return strprintf("bed%02td", it - seen.begin());
 }
 
-// A bed per distinct set of bed overrides (points that do not change the bed share the base bed).
-int bed_task(const SweepStudy& s, const SweepPoint& p, const Settings& x, std::map<std::string, int>& beds,
-             std::vector<Task>& tasks) {
-  std::string id;
-  for (const std::string& set : p.bed_sets)
-    id += set + ";";
-  if (const auto it = beds.find(id); it != beds.end()) return it->second;
-  const std::string name = strprintf("bed%02zu", beds.size());
+// The bed task of point `k`, planned once per bed.
+int bed_task(const SweepStudy& s, std::size_t k, const Settings& x, std::vector<Task>& tasks) {
+  const std::string name = bed_name(s, k);
+  const auto it = std::find_if(tasks.begin(), tasks.end(), [&](const Task& t) { return t.name == name; });
+  if (it != tasks.end()) return static_cast<int>(it - tasks.begin());
+  const SweepPoint& p = s.points[k];
   Task t;
   t.is_bed = true;
   t.name = name;
@@ -58,37 +65,76 @@ int bed_task(const SweepStudy& s, const SweepPoint& p, const Settings& x, std::m
             t.output.string(),  "--threads", std::to_string(x.threads)};
   for (const std::string& set : p.bed_sets)
     t.argv.insert(t.argv.end(), {"--set", set});
-  reuse_or_resume_bed(t, configuration_text(s.bed_config, p.bed_sets), x.reuse);
-  const int index = static_cast<int>(tasks.size());
+  reuse_or_resume_bed(t, point_bed_config(s, p), x.reuse);
   tasks.push_back(t);
-  beds[id] = index;
-  return index;
+  return static_cast<int>(tasks.size()) - 1;
 }
 
-std::vector<Task> plan(const SweepStudy& s, const Settings& x) {
+// The dose of point `p` on the bed of task `bed`.
+Task dose_task(const SweepStudy& s, const SweepPoint& p, int bed, const std::vector<Task>& tasks,
+               const Settings& x) {
+  const Task& b = tasks[static_cast<std::size_t>(bed)];
+  Task t;
+  t.name = point_name(p);
+  t.dependency = bed;
+  t.output = x.work / "traces" / (t.name + ".h5");
+  t.log = x.work / "logs" / (t.name + ".log");
+  t.argv = {x.program.string(), "dose",      s.run_config.string(),    "--bed", b.output.string(), "--out",
+            t.output.string(),  "--threads", std::to_string(x.threads)};
+  for (const std::string& set : p.run_sets)
+    t.argv.insert(t.argv.end(), {"--set", set});
+  reuse_or_resume(t, point_run_config(s, p), x.reuse && b.state == TaskState::reused);
+  return t;
+}
+
+// What is to be done: the beds that the points to compute need, then their doses. A point whose stored trace
+// stands for it (reuse on) is not computed and needs no bed.
+struct StudyPlan {
   std::vector<Task> tasks;
-  std::map<std::string, int> beds;
+  std::vector<int> dose_of;     // per point: the index of its dose task, -1 where the store answers it
+  std::vector<fs::path> stored; // per point: the stored trace that answers it (empty: none, or --fresh)
+  std::size_t beds = 0;
+};
+
+StudyPlan plan(const SweepStudy& s, const Settings& x) {
+  StudyPlan pl;
   std::vector<int> bed_of;
-  for (const SweepPoint& p : s.points)
-    bed_of.push_back(bed_task(s, p, x, beds, tasks));
   for (std::size_t k = 0; k < s.points.size(); ++k) {
-    const SweepPoint& p = s.points[k];
-    const Task& bed = tasks[static_cast<std::size_t>(bed_of[k])];
-    Task t;
-    t.name = point_name(p);
-    t.dependency = bed_of[k];
-    t.output = x.work / "traces" / (t.name + ".h5");
-    t.log = x.work / "logs" / (t.name + ".log");
-    t.argv = {x.program.string(),       "dose",  s.run_config.string(), "--bed",
-              bed.output.string(),      "--out", t.output.string(),     "--threads",
-              std::to_string(x.threads)};
-    for (const std::string& set : p.run_sets)
-      t.argv.insert(t.argv.end(), {"--set", set});
-    reuse_or_resume(t, configuration_text(s.run_config, p.run_sets),
-                    x.reuse && bed.state == TaskState::reused);
-    tasks.push_back(t);
+    pl.stored.push_back(x.reuse ? stored_point(s, s.points[k]) : fs::path{});
+    bed_of.push_back(pl.stored.back().empty() ? bed_task(s, k, x, pl.tasks) : -1);
   }
-  return tasks;
+  pl.beds = pl.tasks.size();
+  for (std::size_t k = 0; k < s.points.size(); ++k) {
+    pl.dose_of.push_back(bed_of[k] < 0 ? -1 : static_cast<int>(pl.tasks.size()));
+    if (bed_of[k] >= 0) pl.tasks.push_back(dose_task(s, s.points[k], bed_of[k], pl.tasks, x));
+  }
+  return pl;
+}
+
+// The trace that stands for point `k` in the report: its dose's (computed now or reused), else the work
+// folder's if it stands for the point as a stored one would, else the store's.
+fs::path point_trace(const SweepStudy& s, const StudyPlan& pl, std::size_t k, const Settings& x) {
+  if (pl.dose_of[k] >= 0) return pl.tasks[static_cast<std::size_t>(pl.dose_of[k])].output;
+  const fs::path in_work = x.work / "traces" / (point_name(s.points[k]) + ".h5");
+  return stands_for(in_work, point_entry(s, s.points[k])) ? in_work : pl.stored[k];
+}
+
+// Copies each finished point's trace into the study's store when it holds none of this configuration; a
+// store that cannot be written (a read-only checkout, a full disk) is said, not a failure of the point,
+// whose trace stays in the work folder.
+void store_finished(const SweepStudy& s, const StudyPlan& pl) {
+  if (s.store_dir.empty()) return;
+  for (std::size_t k = 0; k < s.points.size(); ++k) {
+    if (pl.dose_of[k] < 0) continue;
+    const Task& t = pl.tasks[static_cast<std::size_t>(pl.dose_of[k])];
+    if (t.state != TaskState::done && t.state != TaskState::reused) continue;
+    try {
+      if (store_point(s, s.points[k], t.output, pl.tasks[static_cast<std::size_t>(t.dependency)].output))
+        std::printf("stored %s\n", point_entry(s, s.points[k]).trace.c_str());
+    } catch (const std::exception& e) {
+      std::printf("warning: %s not stored in %s: %s\n", t.name.c_str(), s.store_dir.c_str(), e.what());
+    }
+  }
 }
 
 void write_summary(const SweepStudy& s, const std::vector<PointSummary>& rows, const fs::path& file) {
@@ -142,7 +188,11 @@ void write_readme(const SweepStudy& s, const std::vector<PointSummary>& rows, co
     out << "Base run `" << s.run_config.string() << "` on `" << s.bed_config.string() << "`; swept:";
     for (const SweepKey& k : s.keys)
       out << " `" << k.key << "`" << (k.to_bed ? (k.to_run ? " (bed and run)" : " (bed)") : "");
-    out << ". Written by `dosator study` (validation/studies/README.md).\n\n"
+    out << ". Written by `dosator study` (validation/studies/README.md)";
+    if (!s.store_dir.empty())
+      out << " from the work folder's traces, else its trace store `"
+          << store_name(s.store_dir, file.parent_path()) << "`";
+    out << ".\n\n"
            "![rho_rel and pressure over z_rel and the absolute position; chamber mass over "
            "time](study.png)\n\n"
            "| x | final mass [mg] | peak piston pressure [kPa] | rho_rel at the end "
@@ -155,13 +205,12 @@ void write_readme(const SweepStudy& s, const std::vector<PointSummary>& rows, co
   });
 }
 
-void report(const SweepStudy& s, const std::vector<Task>& tasks, const Settings& x, const StudyOptions& o) {
+void report(const SweepStudy& s, const StudyPlan& pl, const Settings& x, const StudyOptions& o) {
   std::vector<PointSummary> rows;
   std::vector<fs::path> traces;
-  for (std::size_t p = 0; p < s.points.size(); ++p) {
-    const Task& t = tasks[tasks.size() - s.points.size() + p];
-    rows.push_back(summarise_trace(t.output, s.points[p].x));
-    traces.push_back(t.output);
+  for (std::size_t k = 0; k < s.points.size(); ++k) {
+    traces.push_back(point_trace(s, pl, k, x));
+    rows.push_back(summarise_trace(traces.back(), s.points[k].x));
   }
   fs::create_directories(x.report);
   write_summary(s, rows, x.report / "summary.csv");
@@ -175,39 +224,56 @@ void report(const SweepStudy& s, const std::vector<Task>& tasks, const Settings&
   }
 }
 
+// The plan: the points, how many are computed, reused from the work folder and answered by the store, and
+// (for a dry run) the commands.
+void print_plan(const SweepStudy& s, const StudyPlan& pl, const Settings& x, bool dry_run) {
+  std::size_t reused = 0, stored = 0;
+  for (std::size_t k = 0; k < s.points.size(); ++k) {
+    stored += pl.dose_of[k] < 0;
+    reused +=
+        pl.dose_of[k] >= 0 && pl.tasks[static_cast<std::size_t>(pl.dose_of[k])].state == TaskState::reused;
+  }
+  std::printf("dosator study: %s (%s): %zu point(s) of", s.name.c_str(), s.file.c_str(), s.points.size());
+  for (const SweepKey& k : s.keys)
+    std::printf(" %s", k.key.c_str());
+  std::printf(" (%zu to compute, %zu reused, %zu in the trace store), %zu bed(s); work %s\n",
+              s.points.size() - reused - stored, reused, stored, pl.beds, x.work.c_str());
+  for (const fs::path& p : pl.stored)
+    if (!p.empty()) std::printf("  stored %s\n", p.c_str());
+  for (const Task& t : pl.tasks) {
+    if (t.state == TaskState::reused)
+      std::printf("  reusing %s\n", t.output.c_str());
+    else if (dry_run)
+      std::printf("  %s\n", quote_command(t.argv).c_str());
+  }
+}
+
 } // namespace
 
 int run_sweep_study(const StudyOptions& o) {
   const SweepStudy s = load_sweep_study(o.study);
   const Settings x = settle(s, o);
-  std::vector<Task> tasks = plan(s, x);
-  std::printf("dosator study: %s (%s): %zu point(s) of", s.name.c_str(), s.file.c_str(), s.points.size());
-  for (const SweepKey& k : s.keys)
-    std::printf(" %s", k.key.c_str());
-  std::printf(", %zu bed(s); work %s\n", tasks.size() - s.points.size(), x.work.c_str());
-  for (const Task& t : tasks) {
-    if (t.state == TaskState::reused)
-      std::printf("  reusing %s\n", t.output.c_str());
-    else if (o.dry_run)
-      std::printf("  %s\n", quote_command(t.argv).c_str());
-  }
+  StudyPlan pl = plan(s, x);
+  print_plan(s, pl, x, o.dry_run);
   if (o.dry_run) return 0;
-  for (const Task& t : tasks) {
+  for (const Task& t : pl.tasks) {
     fs::create_directories(t.output.parent_path());
     fs::create_directories(t.log.parent_path());
   }
   std::fflush(stdout);
-  if (!run_tasks(tasks, o.jobs)) {
+  if (!run_tasks(pl.tasks, o.jobs)) {
     std::printf(
         "dosator study: interrupted; rerun the same command to continue (finished points are reused)\n");
     return 130;
   }
-  if (std::any_of(tasks.begin(), tasks.end(), [](const Task& t) { return t.state == TaskState::failed; })) {
+  if (std::any_of(pl.tasks.begin(), pl.tasks.end(),
+                  [](const Task& t) { return t.state == TaskState::failed; })) {
     std::printf("dosator study: some points failed (see the logs in %s); no report\n",
                 (x.work / "logs").c_str());
     return 1;
   }
-  report(s, tasks, x, o);
+  store_finished(s, pl);
+  report(s, pl, x, o);
   std::printf("dosator study: report in %s\n", (x.report / "README.md").c_str());
   return 0;
 }

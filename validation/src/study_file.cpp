@@ -91,6 +91,10 @@ void check_points(const SweepStudy& s) {
 
 } // namespace
 
+std::string point_name(const SweepPoint& p) {
+  return "x_" + shortest_number(p.x);
+}
+
 SweepStudy load_sweep_study(const fs::path& file) {
   const toml::table root = parse_manifest(file);
   SweepStudy s;
@@ -104,6 +108,8 @@ SweepStudy load_sweep_study(const fs::path& file) {
   s.run_config = existing_file(s.file.parent_path(), r.string("run", true), where + ": run");
   s.bed_sets = r.strings("bed_set");
   s.run_sets = r.strings("run_set");
+  const std::string store = r.string("store", false);
+  if (!store.empty()) s.store_dir = (s.file.parent_path() / store).lexically_normal();
   const toml::table* sweep = r.table("sweep");
   r.finish();
   if (!sweep) throw InputError(where + ": a study needs a [sweep] table");

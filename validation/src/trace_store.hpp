@@ -2,22 +2,16 @@
 // kept beyond the work folder -- for the full suite committed beside its report -- so that the Table 4 report
 // fills up run by run on machines that keep nothing between sessions. A stored trace stands for its run while
 // it is complete and was written from the run's configuration (the suite's own: no --set); beds are not
-// stored (20-60 MB each), only a summary of each for the report's bed table (private to dosator_validation).
+// stored (20-60 MB each), only a summary of each for the report's bed table. The files themselves:
+// store_files.hpp, shared with `dosator study` (private to dosator_validation).
 #pragma once
 #include "dosator/validation/suite.hpp"
+#include "store_files.hpp"
 
-#include <cstddef>
 #include <filesystem>
 #include <string>
 
 namespace dosator::validation {
-
-// What the report's bed table shows of a bed.
-struct BedInfo {
-  bool have = false;
-  std::size_t particles = 0;
-  double bulk_density = 0, solid_fraction = 0, height = 0, settling_velocity = 0, box_x = 0, box_y = 0;
-};
 
 // The store's trace of run `e` (<store>/<name>.h5) if it is complete and written from `config` (the
 // configuration text the run would have); an empty path otherwise, or when the suite has no store.

@@ -7,8 +7,10 @@
 #     final mass of validation/reference/ci/run01_luding.h5, which validation.ci holds bitwise), and the bed
 #     table's row from the summary (5 x 5 mm box, bulk density as the bed had it);
 #  3. a stored trace of another configuration (a changed run file) does not stand for the run: planned again;
-#  4. a manifest with both a reference and a store is refused (exit 2, naming both keys);
-#  5. a store that cannot be written does not fail the finished run: a warning names it (exit 0).
+#  4. with the run file restored it stands for the run again, and no longer with a changed bed file (the
+#     stored trace's bed_config differs): bed and dose planned again;
+#  5. a manifest with both a reference and a store is refused (exit 2, naming both keys);
+#  6. a store that cannot be written does not fail the finished run: a warning names it (exit 0).
 # Usage: trace_store.sh DOSATOR VALIDATION_DIR WORK
 set -uo pipefail
 dosator=$1
@@ -68,19 +70,31 @@ plan=$("$dosator" "${args[@]}" --work "$top/work3" --dry-run) || fail "the third
 grep -q "(0 run(s) done, 0 resumed), about" <<<"$plan" || fail "a stale stored trace was taken: $plan"
 grep -q " dose .*run01_luding.toml" <<<"$plan" || fail "the changed run is not planned: $plan"
 
-# 4. reference and store together
+# 4. the run file as it was: stored again; then another bed (a changed bed file): bed and dose planned again
+cp "$vdir/runs/ci/run01_luding.toml" "$top/"
+plan=$("$dosator" "${args[@]}" --work "$top/work4" --dry-run) || fail "the dry run with the run restored failed"
+grep -q ", 1 in the trace store" <<<"$plan" || fail "the restored run is not stored: $plan"
+sed -i 's/^settling_velocity = 0.8$/settling_velocity = 0.7/' "$top/bed_luding_h5.toml"
+grep -q "^settling_velocity = 0.7$" "$top/bed_luding_h5.toml" || fail "test set-up: bed_luding_h5.toml has no 'settling_velocity = 0.8' line"
+plan=$("$dosator" "${args[@]}" --work "$top/work4" --dry-run) || fail "the dry run on a changed bed failed"
+grep -q "(0 run(s) done, 0 resumed), about" <<<"$plan" || fail "a trace on a stale bed was taken: $plan"
+grep -q " bed .*bed_luding_h5.toml" <<<"$plan" || fail "the changed bed is not planned: $plan"
+grep -q " dose .*run01_luding.toml" <<<"$plan" || fail "the run on the changed bed is not planned: $plan"
+cp "$vdir/runs/ci/bed_luding_h5.toml" "$top/"
+
+# 5. reference and store together
 manifest $'store = "store"\nreference = "ref"'
-"$dosator" "${args[@]}" --work "$top/work4" --dry-run >"$top/both.log" 2>&1
+"$dosator" "${args[@]}" --work "$top/work5" --dry-run >"$top/both.log" 2>&1
 rc=$?
 [[ $rc -eq 2 ]] || fail "reference + store: exit $rc, expected 2"
 grep -q '"reference" and "store" exclude each other' "$top/both.log" || fail "reference + store: $(cat "$top/both.log")"
-# 5. a store that cannot be written (here a regular file where its folder should be): the run still
+# 6. a store that cannot be written (here a regular file where its folder should be): the run still
 #    succeeds, and validate says what was not stored
 printf 'not a folder\n' >"$top/storefile"
 manifest 'store = "storefile"'
-"$dosator" "${args[@]}" --work "$top/work5" >"$top/unwritable.log" 2>&1
+"$dosator" "${args[@]}" --work "$top/work6" >"$top/unwritable.log" 2>&1
 rc=$?
 [[ $rc -eq 0 ]] || fail "unwritable store: exit $rc, expected 0: $(tail -5 "$top/unwritable.log")"
 grep -q "^warning: run01_luding not stored in $top/storefile: " "$top/unwritable.log" ||
   fail "unwritable store: no warning: $(tail -5 "$top/unwritable.log")"
-echo "trace_store: stored, reported from the store on a new work folder, stale traces replanned, reference + store refused, an unwritable store warned about"
+echo "trace_store: stored, reported from the store on a new work folder, stale traces (run and bed) replanned, reference + store refused, an unwritable store warned about"

@@ -25,7 +25,10 @@ struct SweepPoint {
 struct SweepStudy {
   std::string name, description, thesis;              // thesis: the finding to check, quoted in the report
   std::filesystem::path file, bed_config, run_config; // absolute
-  std::vector<std::string> bed_sets, run_sets;        // fixed overrides
+  // Where finished points' traces are kept beyond the work folder (key `store`, relative to the study file;
+  // absolute here; empty = none): validation/studies/README.md, "The trace store".
+  std::filesystem::path store_dir;
+  std::vector<std::string> bed_sets, run_sets; // fixed overrides
   std::vector<SweepKey> keys;
   std::size_t x_key = 0;
   std::vector<SweepPoint> points; // ascending in x
@@ -34,6 +37,10 @@ struct SweepStudy {
 // Reads and checks a study (unknown keys, rows of the wrong length, duplicate x, keys the configurations
 // reject at any point: InputError naming the file). Points are sorted by x.
 SweepStudy load_sweep_study(const std::filesystem::path& file);
+
+// The point's name, x_<x as its shortest text>: its trace is traces/<name>.h5 (in the work folder and the
+// store).
+std::string point_name(const SweepPoint& p);
 
 struct PointSummary {
   double x = 0;
