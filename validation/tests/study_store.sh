@@ -45,7 +45,7 @@ points=(x_6e-04 x_0.001)
 for p in "${points[@]}"; do
   grep -q "^stored $top/store/$p.h5$" "$top/first.log" || fail "no 'stored' line for $p: $(tail -5 "$top/first.log")"
   cmp -s "$top/work1/traces/$p.h5" "$top/store/$p.h5" || fail "the stored trace of $p differs from the computed one"
-  grep -Eq "^bed = ['\"]$p['\"]$" "$top/store/beds/$p.toml" || fail "no summary of the bed of $p in the store"
+  grep -Eq "^bed = ['\"]${p}['\"]$" "$top/store/beds/$p.toml" || fail "no summary of the bed of $p in the store"
 done
 
 # b. a new work folder: nothing to compute, no bed, the same summary

@@ -63,6 +63,15 @@ TEST_F(SweepFile, ErrorsNameTheFileAndTheProblem) {
       std::string::npos);
 }
 
+TEST_F(SweepFile, StoreIsRelativeToTheStudyFile) {
+  const std::string sweep = "[sweep]\nkeys = [\"process.gap\"]\nvalues = [0.6e-3]\n";
+  const std::string run = "run = \"" DOSATOR_VALIDATION_DIR "/runs/ci/run01_luding.toml\"\n";
+  EXPECT_TRUE(load_sweep_study(write_study(run + sweep)).store_dir.empty()); // no key: no store
+  const SweepStudy s = load_sweep_study(write_study(run + "store = \"sub/../traces\"\n" + sweep));
+  EXPECT_EQ(s.store_dir, fs::absolute(dir / "traces"));
+  EXPECT_EQ(point_name(s.points[0]), "x_6e-04"); // <store>/x_6e-04.h5
+}
+
 TEST_F(SweepFile, SummaryOfATrace) {
   Trace t;
   t.add("t", {0, 1, 2}, "s");
