@@ -41,7 +41,8 @@ Subcommand add_study(CLI::App& app) {
   c->add_option("--jobs", o->jobs, "points computed at once (child processes)")->check(CLI::PositiveNumber);
   c->add_option("--threads", o->threads, "threads per job (0: cores / jobs)")->check(CLI::NonNegativeNumber);
   c->add_flag("--dry-run", o->dry_run, "print the points and the commands, run nothing");
-  c->add_flag("--fresh", o->fresh, "recompute every point (default: reuse finished ones)");
+  c->add_flag("--fresh", o->fresh,
+              "recompute every point and bed, ignoring the work folder and the trace store");
   return {c, [o] {
             o->plot = &plot_study;
             return validation::run_sweep_study(*o);
