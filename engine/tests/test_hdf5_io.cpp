@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 
@@ -71,7 +72,7 @@ void expect_same_state(const Simulation::State& a, const Simulation::State& b) {
   EXPECT_EQ(l.builds, m.builds);
   ASSERT_EQ(a.wall_history.size(), b.wall_history.size());
   for (std::size_t w = 0; w < a.wall_history.size(); ++w)
-    EXPECT_TRUE(same_bits(a.wall_history[w], b.wall_history[w]));
+    EXPECT_TRUE(a.wall_history[w] == b.wall_history[w]); // bit for bit (SlotHistories::operator==)
   EXPECT_EQ(std::memcmp(&a.time, &b.time, sizeof(double)), 0);
   EXPECT_EQ(a.steps, b.steps);
 }
@@ -285,8 +286,8 @@ TEST_F(Hdf5Io, StateRoundTripContinuesBitwiseIdentically) {
 }
 
 // A checkpoint is written from the simulation's own arrays (no copy of the state at the run's peak; the
-// wall histories, sparse in the simulation, made dense a slot at a time): the file must hold exactly the
-// state a copy would write, the same on both walls of a two-wall run (slots counted over the walls).
+// wall histories, sparse in the simulation, taken a slot at a time, sparse too): the file must hold exactly
+// the state a copy would write, the same on both walls of a two-wall run (slots counted over the walls).
 TEST_F(Hdf5Io, StateWrittenInPlaceIsTheStateOfACopy) {
   Simulation a = make_simulation();
   a.add_wall(std::make_unique<PlaneWall>(Vec3{0.3e-3, 0, 0}, Vec3{1, 0, 0})); // a side wall: 2 walls
@@ -301,6 +302,45 @@ TEST_F(Hdf5Io, StateWrittenInPlaceIsTheStateOfACopy) {
   write_state(dir / "copy.h5", copy, {{"config", "x"}});
   expect_same_state(read_state(dir / "in_place.h5"), copy);
   expect_same_state(read_state(dir / "in_place.h5"), read_state(dir / "copy.h5"));
+}
+
+// A wall slot is read sparse (core/slot_histories.hpp): only the rows whose bits are not zero are held, each
+// column's rows merged into the others' (a row non-zero in one column only is held too), and bit for bit: a
+// -0.0 spring alone (numerically zero) and a NaN with a payload come back, and the state read and written
+// again is the same file, byte for byte.
+TEST_F(Hdf5Io, WallSlotsAreReadSparseAndWrittenBackBitForBit) {
+  Simulation a = make_simulation();
+  a.run(600); // on the floor by then
+  Simulation::State s = a.state();
+  const std::size_t n = s.particles.size();
+  std::vector<ContactHistory> floor = s.wall_history.at(0).dense();
+  const std::size_t touching = s.wall_history[0].particles().size();
+  ASSERT_GT(touching, 5u);
+  ASSERT_LT(touching + 4, n / 2);
+  std::vector<std::size_t> untouched; // four rows of zero history, one made non-zero in each column
+  for (std::size_t i = 0; i < n && untouched.size() < 4; ++i)
+    if (zero_bits(floor[i])) untouched.push_back(i);
+  ASSERT_EQ(untouched.size(), 4u);
+  floor[untouched[0]].spring.y = -0.0;
+  std::uint64_t nan_bits = 0x7FF8'0000'DEAD'BEEFull;
+  std::memcpy(&floor[untouched[1]].spring.z, &nan_bits, sizeof nan_bits);
+  floor[untouched[2]].delta_max = 5e-324;
+  floor[untouched[3]].sliding = 1;
+  s.wall_history[0] = SlotHistories::from_dense(floor);
+  EXPECT_EQ(s.wall_history[0].particles().size(), touching + 4);
+
+  write_state(dir / "a.h5", s, {{"config", "x"}});
+  const Simulation::State r = read_state(dir / "a.h5");
+  ASSERT_EQ(r.wall_history.size(), 1u);
+  EXPECT_EQ(r.wall_history[0].size(), n);
+  EXPECT_EQ(r.wall_history[0].particles(), s.wall_history[0].particles());
+  EXPECT_TRUE(r.wall_history[0] == s.wall_history[0]);
+  const std::vector<ContactHistory> back = r.wall_history[0].dense();
+  EXPECT_TRUE(same_bits(back, floor));
+  EXPECT_TRUE(std::signbit(back[untouched[0]].spring.y));
+  EXPECT_LE(r.wall_history[0].bytes(), 2 * (touching + 4) * (sizeof(ContactHistory) + 4)); // not 40 B/p
+  write_state(dir / "b.h5", r, {{"config", "x"}});
+  EXPECT_EQ(slurp(dir / "a.h5"), slurp(dir / "b.h5"));
 }
 
 // Every per-particle array (Particles::for_each_field) is a dataset /particles/<name> with its unit, nothing
@@ -394,7 +434,7 @@ TEST_F(Hdf5Io, StateRejectsForeignTruncatedCorruptAndInconsistentFiles) {
   write_state(dir / "broken.h5", broken);
   EXPECT_THROW(read_state(dir / "broken.h5"), InputError);
   broken = s;
-  broken.wall_history.at(0).pop_back();
+  broken.wall_history.at(0).resize(s.particles.size() - 1);
   write_state(dir / "broken.h5", broken);
   EXPECT_THROW(read_state(dir / "broken.h5"), InputError);
 }

@@ -200,7 +200,8 @@ TEST(RebuildThreads, SimulationRebuildsAreBitwiseTheSameOnAnyThreadCount) {
       ASSERT_EQ(runs[r]->neighbour_list().builds, builds) << what;
       ASSERT_EQ(differing_particles(runs[r]->particles(), reference.particles()), 0u) << what;
       expect_same_list(runs[r]->neighbour_list(), reference.neighbour_list(), what);
-      EXPECT_EQ(differing(runs[r]->wall_slot_history(0), reference.wall_slot_history(0)), 0u) << what;
+      EXPECT_EQ(differing(runs[r]->wall_slot_history(0).dense(), reference.wall_slot_history(0).dense()), 0u)
+          << what;
       EXPECT_EQ(runs[r]->wall_history_bytes(), reference.wall_history_bytes()) << what;
     }
   }

@@ -9,7 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 using namespace dosator;
 
@@ -63,8 +65,9 @@ TEST(WallHistories, GatherMovesEntriesWithTheirParticles) {
   EXPECT_TRUE(same(w.find(2999)[1], history(1.0)));
   EXPECT_TRUE(same(w.find(0)[0], history(3.0)));
   EXPECT_EQ(w.entries(), 2u);
-  const std::vector<ContactHistory> slot0 = w.dense_slot(0);
+  const SlotHistories slot0 = w.slot(0);
   ASSERT_EQ(slot0.size(), 3000u);
+  EXPECT_EQ(slot0.particles(), std::vector<std::uint32_t>{0}); // only the non-zero history is held
   EXPECT_TRUE(same(slot0[0], history(3.0)));
   EXPECT_TRUE(same(slot0[1], ContactHistory{}));
   w.gather({0, 5}); // a compaction to two particles
@@ -80,13 +83,42 @@ TEST(WallHistories, DenseFormRoundTripsWithEntriesOnlyWhereNonZero) {
   dense[0][1200] = history(4.0);
   WallHistories w;
   w.reset(2, 1500);
-  w.assign_dense(dense.data());
+  const SlotHistories slots[2] = {SlotHistories::from_dense(dense[0]), SlotHistories{}};
+  w.assign(slots);
   EXPECT_EQ(w.entries(), 1u);
-  const std::vector<ContactHistory> back = w.dense_slot(0);
+  const std::vector<ContactHistory> back = w.slot(0).dense();
+  ASSERT_EQ(back.size(), dense[0].size());
   for (std::size_t i = 0; i < back.size(); ++i)
     EXPECT_TRUE(same(back[i], dense[0][i]));
-  for (const ContactHistory& h : w.dense_slot(1))
-    EXPECT_TRUE(same(h, ContactHistory{}));
+  EXPECT_TRUE(w.slot(1).particles().empty());
+  EXPECT_EQ(w.slot(1).size(), 1500u);
+}
+
+// A state's slot (core/slot_histories.hpp) holds the histories whose bits are not zero, by ascending
+// particle: read back in place, zero elsewhere, dense and back unchanged, cut by resize, visited by range.
+TEST(SlotHistories, HoldsTheNonZeroHistoriesByParticle) {
+  SlotHistories s(10);
+  s.push_back(1, ContactHistory{}); // zero bits: nothing held
+  s.push_back(2, history(1.0));
+  ContactHistory negative_zero;
+  negative_zero.delta_max = -0.0; // numerically zero, but not its bits: held
+  s.push_back(7, negative_zero);
+  EXPECT_EQ(s.particles(), (std::vector<std::uint32_t>{2, 7}));
+  EXPECT_TRUE(same(s[2], history(1.0)));
+  EXPECT_TRUE(same(s[3], ContactHistory{}));
+  EXPECT_TRUE(std::signbit(s[7].delta_max));
+  EXPECT_THROW(s.push_back(5, history(2.0)), std::logic_error);  // not ascending
+  EXPECT_THROW(s.push_back(10, history(2.0)), std::logic_error); // beyond the particles
+  std::vector<std::size_t> visited;
+  s.for_each_in(3, 5, [&](std::size_t i, const ContactHistory&) { visited.push_back(i); });
+  EXPECT_EQ(visited, std::vector<std::size_t>{7});
+  const std::vector<ContactHistory> dense = s.dense();
+  ASSERT_EQ(dense.size(), 10u);
+  EXPECT_TRUE(SlotHistories::from_dense(dense) == s);
+  SlotHistories cut = s;
+  cut.resize(7);
+  EXPECT_EQ(cut.particles(), std::vector<std::uint32_t>{2});
+  EXPECT_FALSE(cut == s);
 }
 
 // The simulation holds an entry for the particles touching a wall only: on the small bed a few touch the
@@ -107,7 +139,8 @@ TEST(WallHistories, SimulationHoldsEntriesForTouchingParticlesOnly) {
   EXPECT_LE(sim.wall_history_bytes(), bound);
   EXPECT_LT(sim.wall_history_bytes(), n * sizeof(ContactHistory));
   // The dense slot agrees with the per-particle reads.
-  const std::vector<ContactHistory> dense = sim.wall_slot_history(0);
+  const std::vector<ContactHistory> dense = sim.wall_slot_history(0).dense();
+  ASSERT_EQ(dense.size(), n);
   for (std::size_t i = 0; i < n; ++i)
     EXPECT_TRUE(same(dense[i], sim.wall_history(0, 0, i)));
 }

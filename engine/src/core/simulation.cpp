@@ -43,11 +43,11 @@ std::size_t Simulation::wall_slot_count() const {
   return slots;
 }
 
-std::vector<ContactHistory> Simulation::wall_slot_history(std::size_t slot) const {
+SlotHistories Simulation::wall_slot_history(std::size_t slot) const {
   std::size_t w = 0;
   while (slot >= wall_history_[w].slots())
     slot -= wall_history_[w++].slots();
-  return wall_history_[w].dense_slot(slot);
+  return wall_history_[w].slot(slot);
 }
 
 std::size_t Simulation::wall_history_bytes() const {
@@ -144,19 +144,19 @@ void Simulation::refresh_wall_masks() {
   }
 }
 
-std::vector<std::vector<ContactHistory>> Simulation::dense_wall_history() const {
-  std::vector<std::vector<ContactHistory>> dense(wall_slot_count());
-  for (std::size_t g = 0; g < dense.size(); ++g)
-    dense[g] = wall_slot_history(g);
-  return dense;
+std::vector<SlotHistories> Simulation::wall_slot_histories() const {
+  std::vector<SlotHistories> slots(wall_slot_count());
+  for (std::size_t g = 0; g < slots.size(); ++g)
+    slots[g] = wall_slot_history(g);
+  return slots;
 }
 
-// The dense form's slots are checked by restore(): every particle's history, or empty (zero).
-void Simulation::restore_wall_history(const std::vector<std::vector<ContactHistory>>& dense) {
+// The slots are checked by restore(): each of every particle, or empty (zero).
+void Simulation::restore_wall_history(const std::vector<SlotHistories>& slots) {
   const std::size_t n = particles_.size();
   for (std::size_t w = 0; w < wall_history_.size(); ++w) {
     wall_history_[w].reset(wall_history_[w].slots(), n);
-    wall_history_[w].assign_dense(&dense[wall_slot_base_[w]]);
+    wall_history_[w].assign(&slots[wall_slot_base_[w]]);
   }
   refresh_wall_masks();
 }
@@ -607,13 +607,13 @@ Vec3 Simulation::wall_force(std::size_t w) const {
 }
 
 Simulation::State Simulation::state() const {
-  return State{particles_, list_, dense_wall_history(), time_, steps_};
+  return State{particles_, list_, wall_slot_histories(), time_, steps_};
 }
 
 Simulation::State Simulation::take_state() && {
   prepared_ = false; // restore() prepares again
   pair_gather_.current = false;
-  std::vector<std::vector<ContactHistory>> walls = dense_wall_history();
+  std::vector<SlotHistories> walls = wall_slot_histories();
   wall_history_.clear();
   wall_touching_.clear();
   return State{std::move(particles_), std::move(list_), std::move(walls), time_, steps_};
@@ -634,7 +634,7 @@ void Simulation::restore(State s) {
   list_ = std::move(s.list);
   pair_gather_.current = false;
   restore_wall_history(s.wall_history);
-  std::vector<std::vector<ContactHistory>>().swap(s.wall_history);
+  std::vector<SlotHistories>().swap(s.wall_history);
   time_ = s.time;
   steps_ = s.steps;
   for (auto& w : walls_)

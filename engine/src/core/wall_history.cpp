@@ -1,6 +1,7 @@
 #include "dosator/core/wall_history.hpp"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace dosator {
 
@@ -64,17 +65,27 @@ void WallHistories::resize(std::size_t particles) {
   pools_.resize((particles + block - 1) / block);
 }
 
-void WallHistories::assign_dense(const std::vector<ContactHistory>* dense) {
-  const std::size_t n = size();
-  for (std::size_t i = 0; i < n; ++i)
+void WallHistories::assign(const SlotHistories* slots) {
+  // A merge of the slots' entries by particle (at most 8 slots: Simulation::prepare), so that each
+  // particle's entry is added in ascending order whichever of its slots holds something.
+  std::vector<std::size_t> next(slots_, 0);
+  for (;;) {
+    std::size_t i = SIZE_MAX;
     for (std::size_t s = 0; s < slots_; ++s)
-      if (!dense[s].empty() && holds_history(dense[s][i])) find_or_add(i)[s] = dense[s][i];
+      if (next[s] < slots[s].particles().size()) i = std::min<std::size_t>(i, slots[s].particles()[next[s]]);
+    if (i == SIZE_MAX) return;
+    for (std::size_t s = 0; s < slots_; ++s) {
+      if (next[s] >= slots[s].particles().size() || slots[s].particles()[next[s]] != i) continue;
+      const ContactHistory& h = slots[s].histories()[next[s]++];
+      if (holds_history(h)) find_or_add(i)[s] = h; // a -0.0 alone is zero (as the dense form read it)
+    }
+  }
 }
 
-std::vector<ContactHistory> WallHistories::dense_slot(std::size_t s) const {
-  std::vector<ContactHistory> h(size());
-  for (std::size_t i = 0; i < h.size(); ++i)
-    if (const ContactHistory* e = find(i)) h[i] = e[s];
+SlotHistories WallHistories::slot(std::size_t s) const {
+  SlotHistories h(size());
+  for (std::size_t i = 0; i < size(); ++i)
+    if (const ContactHistory* e = find(i)) h.push_back(i, e[s]);
   return h;
 }
 

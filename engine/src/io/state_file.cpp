@@ -4,6 +4,8 @@
 #include "dosator/io/hdf5.hpp"
 #include "dosator_file.hpp"
 
+#include <algorithm>
+#include <cstring>
 #include <limits>
 #include <set>
 #include <stdexcept>
@@ -18,20 +20,46 @@ const std::set<std::string> state_reserved{"format", "format_version", "time", "
 
 // ---- writing ----------------------------------------------------------------------------------------------
 
+// The three columns of a history group, in the file's order: f(name, member of ContactHistory).
+template <class F>
+void for_each_history_column(const F& f) {
+  f("spring", &ContactHistory::spring);
+  f("delta_max", &ContactHistory::delta_max);
+  f("sliding", &ContactHistory::sliding);
+}
+
+template <class M>
+using MemberType = std::decay_t<decltype(std::declval<ContactHistory>().*std::declval<M>())>;
+
 // Column by column, each written block by block (h5::Group::write_blocks): the temporary beside the
 // histories is one block of 512 KiB, not a column (24 B per entry for the spring): a state is written while
-// the simulation holds its own copy, at the run's memory peak.
-void write_history(const h5::Group& g, const std::vector<ContactHistory>& h) {
-  auto column = [&](const char* name, auto member) {
-    using T = std::decay_t<decltype(std::declval<ContactHistory>().*member)>;
-    g.write_blocks<T>(name, h.size(), [&](std::size_t first, std::vector<T>& block) {
-      for (std::size_t k = 0; k < block.size(); ++k)
-        block[k] = h[first + k].*member;
+// the simulation holds its own copy, at the run's memory peak. `visit(first, count, f)` calls f(i, h) for
+// the rows first <= i < first + count that hold a history; the block is zero elsewhere.
+template <class Visit>
+void write_history_rows(const h5::Group& g, std::size_t rows, const Visit& visit) {
+  for_each_history_column([&](const char* name, auto member) {
+    using T = MemberType<decltype(member)>;
+    g.write_blocks<T>(name, rows, [&](std::size_t first, std::vector<T>& block) {
+      std::fill(block.begin(), block.end(), T{});
+      visit(first, block.size(),
+            [&](std::size_t i, const ContactHistory& h) { block[i - first] = h.*member; });
     });
-  };
-  column("spring", &ContactHistory::spring);
-  column("delta_max", &ContactHistory::delta_max);
-  column("sliding", &ContactHistory::sliding);
+  });
+}
+
+// A neighbour list's histories: every row.
+void write_history(const h5::Group& g, const std::vector<ContactHistory>& h) {
+  write_history_rows(g, h.size(), [&](std::size_t first, std::size_t count, const auto& f) {
+    for (std::size_t i = first; i < first + count; ++i)
+      f(i, h[i]);
+  });
+}
+
+// A wall slot's: the held entries (core/slot_histories.hpp), zero rows between them; never a dense slot.
+void write_history(const h5::Group& g, const SlotHistories& h) {
+  write_history_rows(g, h.size(), [&](std::size_t first, std::size_t count, const auto& f) {
+    h.for_each_in(first, count, f);
+  });
 }
 
 // The writers below take the state as const (write_state(const State&)) or as their own
@@ -42,6 +70,10 @@ void release(const std::vector<T>&) {}
 template <class T>
 void release(std::vector<T>& v) {
   std::vector<T>().swap(v);
+}
+void release(const SlotHistories&) {}
+void release(SlotHistories& h) {
+  h = SlotHistories{};
 }
 
 template <class P>
@@ -79,18 +111,19 @@ void write_wall_history(const h5::File& f, W& wall_history) {
   g.set_int64_attribute("slots", static_cast<std::int64_t>(wall_history.size()));
   for (std::size_t w = 0; w < wall_history.size(); ++w) {
     h5::Group slot = g.create_group("slot_" + std::to_string(w));
-    auto&& h = wall_history[w]; // a reference into a State, or one slot made dense (SimulationView)
+    auto&& h = wall_history[w]; // a reference into a State, or one slot of the simulation (SimulationView)
     write_history(slot, h);
     release(h);
   }
 }
 
 // A simulation's state read in place, as write_state_file reads a State: the wall histories, which the
-// simulation holds sparse (core/wall_history.hpp), made dense one slot at a time.
+// simulation holds sparse (core/wall_history.hpp), taken one slot at a time as a State holds them (sparse
+// too: 44 B per particle touching the slot, not 40 B per particle).
 struct WallSlots {
   const Simulation& sim;
   std::size_t size() const { return sim.wall_slot_count(); }
-  std::vector<ContactHistory> operator[](std::size_t slot) const { return sim.wall_slot_history(slot); }
+  SlotHistories operator[](std::size_t slot) const { return sim.wall_slot_history(slot); }
 };
 struct SimulationView {
   const Particles& particles;
@@ -102,29 +135,80 @@ struct SimulationView {
 
 // ---- reading ----------------------------------------------------------------------------------------------
 
-// Column by column into the histories, each column read block by block (h5::Dataset::read_blocks): beside
-// the histories only one block of 512 KiB, never a whole column (the spring's is 24 B per entry).
-std::vector<ContactHistory> read_history(const h5::Group& g) {
-  // Sized by the spring's rows (N x 3; any other shape is refused by its read_blocks below).
+// The rows of a history group: the spring's (N x 3; any other shape is refused by its read_blocks).
+std::size_t history_rows(const h5::Group& g) {
   const std::vector<std::uint64_t> rows = g.open_dataset("spring").shape();
-  std::vector<ContactHistory> h(rows.size() == 2 ? rows[0] : 0);
-  auto column = [&](const char* name, auto member) {
-    using T = std::decay_t<decltype(std::declval<ContactHistory>().*member)>;
-    const h5::Dataset d = g.open_dataset(name);
-    const std::vector<std::uint64_t> shape = d.shape();
-    if (!shape.empty() && shape[0] != h.size())
-      g.fail(std::string(name) + " has " + std::to_string(shape[0]) + " entries, spring has " +
-             std::to_string(h.size()));
-    d.read_blocks<T>([&](std::size_t first, const std::vector<T>& block) {
+  return rows.size() == 2 ? rows[0] : 0;
+}
+
+// Column `name` of a history group of `rows` rows, block by block (h5::Dataset::read_blocks): beside what
+// it is read into only one block of 512 KiB, never a whole column (the spring's is 24 B per entry).
+template <class T, class Each>
+void read_history_column(const h5::Group& g, const char* name, std::size_t rows, const Each& each) {
+  const h5::Dataset d = g.open_dataset(name);
+  const std::vector<std::uint64_t> shape = d.shape();
+  if (!shape.empty() && shape[0] != rows)
+    g.fail(std::string(name) + " has " + std::to_string(shape[0]) + " entries, spring has " +
+           std::to_string(rows));
+  d.read_blocks<T>(each);
+}
+
+// A neighbour list's histories, column by column into them.
+std::vector<ContactHistory> read_history(const h5::Group& g) {
+  std::vector<ContactHistory> h(history_rows(g));
+  for_each_history_column([&](const char* name, auto member) {
+    using T = MemberType<decltype(member)>;
+    read_history_column<T>(g, name, h.size(), [&](std::size_t first, const std::vector<T>& block) {
       for (std::size_t k = 0; k < block.size(); ++k)
         h[first + k].*member = block[k];
     });
-  };
-  column("spring", &ContactHistory::spring);
-  column("delta_max", &ContactHistory::delta_max);
-  column("sliding", &ContactHistory::sliding);
+  });
   h5::release_free_memory(); // HDF5's chunk buffers of these reads: not resident beside the next ones
   return h;
+}
+
+template <class T>
+bool zero_value_bits(const T& v) {
+  const T zero{};
+  return std::memcmp(&v, &zero, sizeof(T)) == 0;
+}
+
+// `slot` with `member` of each particle set from `column` (its non-zero rows, ascending): a merge by
+// particle, so that a slot is never dense, not even while its columns are read one after the other.
+template <class M, class T>
+SlotHistories with_column(const SlotHistories& slot, M member,
+                          const std::vector<std::pair<std::uint32_t, T>>& column) {
+  SlotHistories out(slot.size());
+  const std::vector<std::uint32_t>& held = slot.particles();
+  std::size_t a = 0, b = 0;
+  while (a < held.size() || b < column.size()) {
+    const std::uint32_t i =
+        std::min(a < held.size() ? held[a] : UINT32_MAX, b < column.size() ? column[b].first : UINT32_MAX);
+    ContactHistory h = a < held.size() && held[a] == i ? slot.histories()[a++] : ContactHistory{};
+    if (b < column.size() && column[b].first == i) h.*member = column[b++].second;
+    out.push_back(i, h);
+  }
+  return out;
+}
+
+// A wall slot's histories, held sparse (core/slot_histories.hpp): only the rows whose bits are not zero
+// (~2 % of a bed's particles touch its floor), never a dense slot of 40 B per particle.
+SlotHistories read_slot_history(const h5::Group& g) {
+  const std::size_t rows = history_rows(g);
+  if (rows > std::numeric_limits<std::uint32_t>::max()) // a particle index of the held entries is 32 bits
+    g.fail("spring has " + std::to_string(rows) + " entries, more than a state's particles can be");
+  SlotHistories slot(rows);
+  for_each_history_column([&](const char* name, auto member) {
+    using T = MemberType<decltype(member)>;
+    std::vector<std::pair<std::uint32_t, T>> column; // the non-zero rows
+    read_history_column<T>(g, name, slot.size(), [&](std::size_t first, const std::vector<T>& block) {
+      for (std::size_t k = 0; k < block.size(); ++k)
+        if (!zero_value_bits(block[k])) column.emplace_back(static_cast<std::uint32_t>(first + k), block[k]);
+    });
+    slot = with_column(slot, member, column);
+  });
+  h5::release_free_memory(); // HDF5's chunk buffers of these reads: not resident beside the next ones
+  return slot;
 }
 
 Particles read_particles(const h5::File& f) {
@@ -152,14 +236,14 @@ NeighbourList read_neighbour_list(const h5::File& f) {
   return l;
 }
 
-std::vector<std::vector<ContactHistory>> read_wall_history(const h5::File& f) {
+std::vector<SlotHistories> read_wall_history(const h5::File& f) {
   h5::Group g = f.open_group("wall_history");
   const std::int64_t slots = g.int64_attribute("slots");
   if (slots < 0 || slots > 1'000'000)
     g.fail("attribute 'slots' = " + std::to_string(slots) + " is out of range");
-  std::vector<std::vector<ContactHistory>> wall_history;
+  std::vector<SlotHistories> wall_history;
   for (std::int64_t w = 0; w < slots; ++w)
-    wall_history.push_back(read_history(g.open_group("slot_" + std::to_string(w))));
+    wall_history.push_back(read_slot_history(g.open_group("slot_" + std::to_string(w))));
   return wall_history;
 }
 

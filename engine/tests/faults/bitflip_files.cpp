@@ -79,7 +79,7 @@ public:
     add_bytes(s.list.skin);
     add_bytes(s.list.builds);
     for (const auto& w : s.wall_history)
-      add(w);
+      add(w.dense());
     add_bytes(s.time);
     add_bytes(s.steps);
   }

@@ -7,6 +7,7 @@
 #include "dosator/core/pair_gather.hpp"
 #include "dosator/core/pair_kernels.hpp"
 #include "dosator/core/particles.hpp"
+#include "dosator/core/slot_histories.hpp"
 #include "dosator/core/wall_history.hpp"
 #include "dosator/core/walls.hpp"
 
@@ -57,9 +58,9 @@ public:
   // History of particle i's contact with wall w, slot s (zero when not touching).
   const ContactHistory& wall_history(std::size_t w, int slot, std::size_t i) const;
   // The wall contact slots of all walls in order (wall 0's slots, then wall 1's, ...; 0 before prepare())
-  // and one slot's histories of every particle, dense (for writing them: State::wall_history[slot]).
+  // and one slot's histories of every particle (State::wall_history[slot]; sparse, as the simulation's).
   std::size_t wall_slot_count() const;
-  std::vector<ContactHistory> wall_slot_history(std::size_t slot) const;
+  SlotHistories wall_slot_history(std::size_t slot) const;
   // Bytes of the wall histories and their contact masks (capacities).
   std::size_t wall_history_bytes() const;
 
@@ -98,7 +99,7 @@ public:
   struct State {
     Particles particles;
     NeighbourList list;
-    std::vector<std::vector<ContactHistory>> wall_history; // [wall slot][particle]; restore(): empty = zero
+    std::vector<SlotHistories> wall_history; // [wall slot], sparse; restore(): an empty slot is zero
     double time = 0.0;
     long steps = 0;
   };
@@ -154,8 +155,8 @@ private:
   // not zero. Derived from wall_history_ (refresh_wall_masks()).
   std::vector<std::vector<std::uint8_t>> wall_touching_;
   void refresh_wall_masks();
-  std::vector<std::vector<ContactHistory>> dense_wall_history() const; // State::wall_history
-  void restore_wall_history(const std::vector<std::vector<ContactHistory>>& dense);
+  std::vector<SlotHistories> wall_slot_histories() const; // State::wall_history
+  void restore_wall_history(const std::vector<SlotHistories>& slots);
   std::vector<Vec3> slot_force_;  // [wall slot]
   std::vector<Vec3> block_force_; // scratch of wall_forces, kept to avoid an allocation per step
   void remove_particles(const std::vector<std::uint8_t>& keep);

@@ -8,6 +8,7 @@
 // the dense form (an absent entry reads as zero), so the results do not depend on the storage.
 #pragma once
 #include "dosator/contact/kinematics.hpp"
+#include "dosator/core/slot_histories.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -41,11 +42,12 @@ public:
 
   // Particle k afterwards is particle order[k] before (a permutation, or a compaction with fewer).
   void gather(const std::vector<std::uint32_t>& order);
-  // From the dense form, after reset(): dense[s][i] = slot s of particle i for s < slots() (an empty
-  // dense[s]: slot s zero for every particle); entries for the particles with a non-zero history only.
-  void assign_dense(const std::vector<ContactHistory>* dense);
-  std::vector<ContactHistory> dense_slot(std::size_t s) const; // [particle]
-  std::size_t bytes() const;                                   // capacities
+  // From a state's slots, after reset(): slots[s] = slot s of every particle for s < slots(), each of
+  // size() particles or empty (zero for every particle); entries for the particles with a non-zero history
+  // only, added by ascending particle (the pools as the wall loop would lay them out).
+  void assign(const SlotHistories* slots);
+  SlotHistories slot(std::size_t s) const; // slot s of every particle
+  std::size_t bytes() const;               // capacities
 
 private:
   static constexpr std::uint32_t none = UINT32_MAX;

@@ -35,7 +35,8 @@ void write_state(const std::filesystem::path& path, Simulation::State&& s,
                  const std::map<std::string, double>& number_attributes = {},
                  const StateFileExtra& extra = {});
 // The same from a simulation's own arrays, without a copy of its state (a checkpoint during a run): the
-// file is what write_state(sim.state()) writes; the wall histories are made dense one slot at a time.
+// file is what write_state(sim.state()) writes; the wall histories are taken one slot at a time, sparse
+// (core/slot_histories.hpp: never 40 B per particle for a slot).
 void write_state(const std::filesystem::path& path, const Simulation& sim,
                  const std::map<std::string, std::string>& text_attributes = {},
                  const std::map<std::string, double>& number_attributes = {},
