@@ -661,7 +661,14 @@ File open_hdf5(const std::filesystem::path& path) {
   const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
   if (is_hdf5 == 0) owner.fail("not an HDF5 file");
   if (is_hdf5 < 0) owner.fail("cannot read the file");
-  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  // No chunk cache (HDF5's default: 1 MiB per open dataset): every read here is of whole chunks, each
+  // read once (Dataset::read, read_blocks in chunk-sized blocks), so a cached chunk is never read again;
+  // without it a decompressed chunk is freed once copied out instead of staying beside the next one (a
+  // state file's read peaks ~0.8 MB lower: bench/RESULTS.md "Memory at peak"). Reading only: a written
+  // file's chunks are flushed as before, so its bytes do not change.
+  Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), owner, "cannot create the file access properties");
+  check(H5Pset_cache(fapl.id(), 0, 0, 0, 1.0), owner, "cannot turn the chunk cache off");
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id());
   if (id < 0) owner.fail("cannot open the HDF5 file (truncated or corrupt?)");
   return File(id, path.string(), "/");
 }
