@@ -1,6 +1,6 @@
 #include "dosator/core/slot_histories.hpp"
 
-#include <cstring>
+#include <bit>
 #include <stdexcept>
 #include <string>
 
@@ -8,9 +8,8 @@ namespace dosator {
 
 namespace {
 
-template <class T>
-bool same_bits(const T& a, const T& b) {
-  return std::memcmp(&a, &b, sizeof(T)) == 0;
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
 
 // Member by member (the struct's padding is not part of the value).

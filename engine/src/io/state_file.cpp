@@ -5,7 +5,7 @@
 #include "dosator_file.hpp"
 
 #include <algorithm>
-#include <cstring>
+#include <bit>
 #include <limits>
 #include <set>
 #include <stdexcept>
@@ -167,10 +167,16 @@ std::vector<ContactHistory> read_history(const h5::Group& g) {
   return h;
 }
 
-template <class T>
-bool zero_value_bits(const T& v) {
-  const T zero{};
-  return std::memcmp(&v, &zero, sizeof(T)) == 0;
+// True when every bit of a column's value is zero (a -0.0 is not: it is held, the file written back the
+// same).
+bool zero_value_bits(double v) {
+  return std::bit_cast<std::uint64_t>(v) == 0;
+}
+bool zero_value_bits(const Vec3& v) {
+  return zero_value_bits(v.x) && zero_value_bits(v.y) && zero_value_bits(v.z);
+}
+bool zero_value_bits(std::uint8_t v) {
+  return v == 0;
 }
 
 // `slot` with `member` of each particle set from `column` (its non-zero rows, ascending): a merge by

@@ -4,10 +4,12 @@
 # its "dose:" line, up to the printed rounding), and a dose with checkpoints stays within what the
 # accounting allows above a `dosator step` of the same bed (same program floor, same state read):
 #   the tube's histories (sparse: a few entries); one checkpoint being written straight to its file
-#   (io/hdf5.cpp: no file image in memory): one wall slot made dense (40 B per particle), one 512 KiB block of
-#   a column, and HDF5's write caches and chunk buffers; with the trace and the allocator's slack 3.5 MB.
-# Measured 2.8 MB above the step; main 3bd7960, which built each checkpoint in memory and copied its image
-# (a 4 MiB block at least, and the image twice), 6.5 MB. Margin 0.7 MB.
+#   (io/hdf5.cpp: no file image in memory): one wall slot at a time, sparse as the simulation holds it
+#   (core/slot_histories.hpp; main 48e1aec made it dense, 40 B per particle), one 512 KiB block of a column,
+#   and HDF5's write caches and chunk buffers; with the trace and the allocator's slack 3.3 MB.
+# Measured 2.8-2.9 MB above the step (main 48e1aec 3.0, on this 240-particle bed the dense slot is 10 kB);
+# main 3bd7960, which built each checkpoint in memory and copied its image (a 4 MiB block at least, and the
+# image twice), 6.5 MB. Margin 0.4 MB.
 # A checkpoint that copied the state first would add the state once more (< S here, so only the line is
 # tested against that on this small bed; bench/RESULTS.md has the numbers of a 75k-particle bed).
 # Usage: bash dose_peak_memory.sh DOSATOR SCRATCH_DIR
@@ -41,6 +43,6 @@ awk -v mb="$mb" -v per="$per" -v n="$n" 'BEGIN {
       d = mb * 1e6 - per * n; if (d < 0) d = -d
       exit !(mb > 1 && d <= 0.05e6 + 0.5 * n) }' ||
   fail "'$line' does not match $n particles or is below 1 MB"
-awk -v mb="$mb" -v step="$step_mb" -v n="$n" 'BEGIN { exit !(mb * 1e6 <= step * 1e6 + 40 * n + 3.5e6) }' ||
-  fail "dose peak $mb MB above the step's $step_mb MB + a dense wall slot + 3.5 MB"
+awk -v mb="$mb" -v step="$step_mb" 'BEGIN { exit !(mb * 1e6 <= step * 1e6 + 3.3e6) }' ||
+  fail "dose peak $mb MB above the step's $step_mb MB + 3.3 MB"
 echo "dose peak $mb MB, step peak $step_mb MB, checkpoint $checkpoint_bytes B"

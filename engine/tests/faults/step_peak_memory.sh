@@ -4,12 +4,14 @@
 # with each other and with the particle count of the first line (Y = X / N up to the printed rounding), and
 # X must be at least the size of the program's own code and libraries (> 1 MB: a zero or a unit mix-up
 # fails). Then the bound (issue 15): a 19,683-particle lattice bed (27^3 spheres of 200 um, 2 % overlap,
-# stepped twice so that its list carries histories, ~3 per particle) must peak within 490 B per particle above
+# stepped twice so that its list carries histories, ~3 per particle) must peak within 440 B per particle above
 # the tiny bed's peak (the program, HDF5's code and its fixed caches). The accounting: the state as read,
-# 360 B per particle (particles 162, list with histories 158, the floor's dense slot 40), and one 512 KiB
-# block of a column with HDF5's chunk buffers (state_file.cpp, hdf5.cpp read_blocks). Measured 437 B per
-# particle here as written (main 3bd7960, which read each history column whole beside the histories: 533);
-# margin 1.0 MB.
+# 320 B per particle (particles 162, list with histories 158; the floor's slot is sparse, 44 B per touching
+# particle: core/slot_histories.hpp), and one 512 KiB block of a column with HDF5's chunk buffers, no chunk
+# cache (state_file.cpp, hdf5.cpp read_blocks, open_hdf5). Measured 396-417 B per particle here (branch
+# memory2; main 48e1aec, which read the floor's slot dense, 40 B per particle, and kept HDF5's 1 MiB chunk
+# cache: 437-457; main 3bd7960, which read each history column whole beside the histories: 533); margin
+# 0.45 MB over the highest, below main's lowest.
 # Usage: bash step_peak_memory.sh DOSATOR_PROGRAM SCRATCH
 # shellcheck source-path=SCRIPTDIR source=lib/tiny_inputs.bash
 source "$(dirname "$0")/lib/tiny_inputs.bash"
@@ -60,8 +62,8 @@ lattice_mb=$(peak_mb lattice_step.log)
 if [ -z "$tiny_mb" ] || [ -z "$lattice_mb" ]; then
   fail "no peak memory lines ($tiny_mb / $lattice_mb)"
 else
-  awk -v big="$lattice_mb" -v tiny="$tiny_mb" 'BEGIN { exit !(big * 1e6 <= tiny * 1e6 + 490 * 19683) }' ||
-    fail "lattice bed: peak $lattice_mb MB is more than 490 B per particle above the tiny bed's $tiny_mb MB"
+  awk -v big="$lattice_mb" -v tiny="$tiny_mb" 'BEGIN { exit !(big * 1e6 <= tiny * 1e6 + 440 * 19683) }' ||
+    fail "lattice bed: peak $lattice_mb MB is more than 440 B per particle above the tiny bed's $tiny_mb MB"
   echo "lattice bed peak $lattice_mb MB, tiny bed $tiny_mb MB: $(awk -v b="$lattice_mb" -v t="$tiny_mb" 'BEGIN { printf "%.0f", (b - t) * 1e6 / 19683 }') B per particle"
 fi
 exit $((failures > 0))
