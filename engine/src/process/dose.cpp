@@ -259,12 +259,15 @@ void DoseRun::start() {
 }
 
 void DoseRun::resume() {
+  // The checkpoint's state replaces the bed's; only the bed's attributes are used on. Freed before the
+  // checkpoint is read, so that the two states are not both in memory (a resume peaked ~320 B per particle
+  // above a start: bench/RESULTS.md "Memory at peak").
+  bed_.state = Simulation::State{};
+  release_free_memory();
   ResumePoint p = read_checkpoint(checkpoint_);
   // The seal guards the bytes; this guards the meaning (particles move in a dose: no bed-height limit).
   check_particles(p.state.particles, bed_particle_limits(bed_, false), checkpoint_.file.string());
   sim_.restore(std::move(p.state));
-  bed_.state =
-      Simulation::State{}; // the checkpoint's state replaces the bed's; only its attributes are used on
   recorder_.restore(p.partial, checkpoint_.file);
   if (auto w = p.partial.number_attributes.find("wall_seconds"); w != p.partial.number_attributes.end())
     wall_before_ = w->second;
