@@ -63,4 +63,15 @@ inline void add_moving_particles(Simulation& sim, const Particles& packing) {
   }
 }
 
+// Values whose bits differ between two simulations' particle arrays (force, torque, position, velocity,
+// angular velocity) and pair histories, plus one if their touching-pair counts differ: 0 = the same state.
+inline std::size_t differing_state(const Simulation& a, const Simulation& b) {
+  const Particles& p = a.particles();
+  const Particles& q = b.particles();
+  return differing(p.force, q.force) + differing(p.torque, q.torque) + differing(p.position, q.position) +
+         differing(p.velocity, q.velocity) + differing(p.angular_velocity, q.angular_velocity) +
+         differing(a.neighbour_list().history, b.neighbour_list().history) +
+         (a.pair_contact_count() != b.pair_contact_count() ? 1 : 0);
+}
+
 } // namespace dosator::test

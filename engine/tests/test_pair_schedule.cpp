@@ -22,7 +22,6 @@
 #include <vector>
 
 using namespace dosator;
-using dosator::test::differing;
 
 namespace {
 
@@ -81,19 +80,10 @@ void expect_gather_is_slabs(PairPath path, std::size_t count, std::size_t min_sl
     separated += reference->pair_contact_count() < touching_before ? 1 : 0;
     touching_before = reference->pair_contact_count();
     if (step % 20 != 0 && step != 1) continue;
-    const Particles& a = reference->particles();
     for (std::size_t r = 0; r < runs.size(); ++r) {
       const std::string what = pair_kernels(path).description() + ", gather on " +
                                std::to_string(thread_counts[r]) + " threads, step " + std::to_string(step);
-      const Particles& b = runs[r]->particles();
-      ASSERT_EQ(differing(a.force, b.force), 0u) << what;
-      ASSERT_EQ(differing(a.torque, b.torque), 0u) << what;
-      ASSERT_EQ(differing(a.position, b.position), 0u) << what;
-      ASSERT_EQ(differing(a.velocity, b.velocity), 0u) << what;
-      ASSERT_EQ(differing(a.angular_velocity, b.angular_velocity), 0u) << what;
-      ASSERT_EQ(differing(reference->neighbour_list().history, runs[r]->neighbour_list().history), 0u)
-          << what;
-      ASSERT_EQ(reference->pair_contact_count(), runs[r]->pair_contact_count()) << what;
+      ASSERT_EQ(test::differing_state(*reference, *runs[r]), 0u) << what;
     }
   }
   // The runs met rebuilds (the index is rebuilt with the list) and separating contacts.

@@ -23,7 +23,6 @@
 #include <vector>
 
 using namespace dosator;
-using dosator::test::differing;
 
 namespace {
 
@@ -164,19 +163,10 @@ void expect_slabs_bitwise_on_any_thread_count(PairPath path) {
       runs[r]->step();
     }
     if (step % 20 != 0 && step != 1) continue;
-    const Particles& a = reference->particles();
     for (std::size_t r = 0; r < runs.size(); ++r) {
       const std::string what = pair_kernels(path).description() + ", slabs on " +
                                std::to_string(thread_counts[r]) + " threads, step " + std::to_string(step);
-      const Particles& b = runs[r]->particles();
-      ASSERT_EQ(differing(a.force, b.force), 0u) << what;
-      ASSERT_EQ(differing(a.torque, b.torque), 0u) << what;
-      ASSERT_EQ(differing(a.position, b.position), 0u) << what;
-      ASSERT_EQ(differing(a.velocity, b.velocity), 0u) << what;
-      ASSERT_EQ(differing(a.angular_velocity, b.angular_velocity), 0u) << what;
-      ASSERT_EQ(differing(reference->neighbour_list().history, runs[r]->neighbour_list().history), 0u)
-          << what;
-      ASSERT_EQ(reference->pair_contact_count(), runs[r]->pair_contact_count()) << what;
+      ASSERT_EQ(test::differing_state(*reference, *runs[r]), 0u) << what;
     }
   }
   EXPECT_GE(reference->neighbour_list().builds - builds0, 2); // across rebuilds
