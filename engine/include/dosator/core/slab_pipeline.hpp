@@ -42,6 +42,7 @@ public:
   template <class Visit>
   std::size_t run(const NeighbourList& list, Visit&& visit) {
     const std::size_t slabs = list.slab_count();
+    if (slabs == 0) return 0; // no list yet: nothing to visit
     if (slabs > flag_count_) {
       flags_ = std::make_unique<std::atomic<std::uint64_t>[]>(slabs);
       for (std::size_t s = 0; s < slabs; ++s)
