@@ -34,7 +34,12 @@ public:
   SlabPipeline() = default;
   // Scratch only: a copy (of a Simulation, say) starts with flags of its own.
   SlabPipeline(const SlabPipeline&) {}
-  SlabPipeline& operator=(const SlabPipeline&) { return *this; }
+  SlabPipeline& operator=(const SlabPipeline&) { // a fresh pipeline, like a copy
+    flags_.reset();
+    flag_count_ = 0;
+    epoch_ = 0;
+    return *this;
+  }
   ~SlabPipeline() = default;
 
   // Calls visit(s, thread) once for every slab s of `list` on the threads of a new OpenMP team and returns
