@@ -340,7 +340,13 @@ TEST_F(Hdf5Io, WallSlotsAreReadSparseAndWrittenBackBitForBit) {
   EXPECT_TRUE(std::signbit(back[untouched[0]].spring.y));
   EXPECT_LE(r.wall_history[0].bytes(), 2 * (touching + 4) * (sizeof(ContactHistory) + 4)); // not 40 B/p
   write_state(dir / "b.h5", r, {{"config", "x"}});
-  EXPECT_EQ(slurp(dir / "a.h5"), slurp(dir / "b.h5"));
+  // The content, not the bytes: HDF5 stores each object's modification time in seconds, so two writes on
+  // either side of a second boundary differ there (seen in CI). The bytes were compared with the clock
+  // fixed by an LD_PRELOAD shim (bench/RESULTS.md, "Memory at peak, session 11").
+  const Simulation::State b = read_state(dir / "b.h5");
+  expect_same_state(b, r);
+  EXPECT_TRUE(same_bits(b.wall_history.at(0).dense(), floor));
+  EXPECT_EQ(std::filesystem::file_size(dir / "a.h5"), std::filesystem::file_size(dir / "b.h5"));
 }
 
 // Every per-particle array (Particles::for_each_field) is a dataset /particles/<name> with its unit, nothing
