@@ -1,14 +1,19 @@
 // dosator study: the thesis' process studies (Section 4, Figs. 13-22; validation/studies/README.md), run by
 // dosator_validation.
 #include "scripts.hpp"
+#include "slice.hpp"
 #include "subcommand.hpp"
 
 #include "dosator/io/child_process.hpp"
+#include "dosator/io/trace_file.hpp"
 #include "dosator/validation/study.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
+#include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -16,6 +21,23 @@
 namespace dosator::app {
 
 namespace {
+
+// slice_<trace>.png and .csv for every point whose trace names a snapshot at the end of dipping
+// (output.snapshot_at_bottom, e.g. through the study's run_set). A point answered by the trace store has no
+// snapshot beside it: its slice of the run that computed it stays in the report as it is.
+void slice_points(const std::vector<std::filesystem::path>& traces, const std::filesystem::path& dir) {
+  for (const auto& t : traces) {
+    const std::optional<SliceFiles> files = bottom_snapshot(read_trace(t), t);
+    if (!files) continue;
+    const std::string stem = "slice_" + t.stem().string();
+    if (!std::filesystem::exists(files->particles)) {
+      std::cout << "dosator study: " << stem << ".png kept: no snapshot beside " << t.string() << "\n";
+      continue;
+    }
+    draw_slice(*files, dir / (stem + ".png"), dir / (stem + ".csv"), 0.0,
+               t.stem().string() + ": end of dipping");
+  }
+}
 
 // python3 plot_study.py SUMMARY_CSV --out DIR TRACE..., as an argument list (no shell).
 void plot_study(const std::filesystem::path& csv, const std::vector<std::filesystem::path>& traces,
@@ -26,6 +48,7 @@ void plot_study(const std::filesystem::path& csv, const std::vector<std::filesys
     argv.push_back(t.string());
   const int status = run_child(argv); // an argument list, no shell (io/child_process.hpp)
   if (status != 0) throw std::runtime_error(script + ": exited with status " + std::to_string(status));
+  slice_points(traces, dir);
 }
 
 } // namespace

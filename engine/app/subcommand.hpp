@@ -32,6 +32,7 @@ Subcommand add_calibrate(CLI::App& app);
 Subcommand add_study(CLI::App& app);
 Subcommand add_seal(CLI::App& app);
 Subcommand add_compare(CLI::App& app);
+Subcommand add_slice(CLI::App& app);
 #ifdef DOSATOR_HAVE_VERIFY
 Subcommand add_verify(CLI::App& app);
 #endif
@@ -42,6 +43,7 @@ inline const std::array subcommands = {
     &add_dose,
     &add_export,
     &add_plot,
+    &add_slice,
     &add_import_liggghts,
     &add_export_liggghts,
     &add_export_liggghts_run,

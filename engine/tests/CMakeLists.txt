@@ -6,3 +6,4 @@ gtest_discover_tests(engine_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(faults)
 add_subdirectory(peer)
+add_subdirectory(scripts)

@@ -9,12 +9,17 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
+#include <string>
+#include <vector>
 
 using namespace dosator;
 namespace fs = std::filesystem;
@@ -286,5 +291,56 @@ TEST(Dose, AGapAboveTheStartNamesTheRunFile) {
     EXPECT_NE(m.find("gap"), std::string::npos) << m;
   }
   EXPECT_FALSE(fs::exists(dir / "gap.h5"));
+  fs::remove_all(dir);
+}
+
+// output.snapshot_at_bottom (the plug at the end of dipping, thesis Fig. 21): one snapshot at the first step
+// at or after the motion's turning point, named in the trace (relative to the trace's folder); with
+// snapshot_every as well, an interrupted and resumed run's collections list the same snapshots as an
+// uninterrupted run's (the resumed segment takes over the entries written before its checkpoint).
+TEST(Dose, SnapshotAtTheEndOfDippingAndCollectionsAcrossAResume) {
+  const fs::path dir = temp_dir("bottom");
+  const fs::path bed = make_bed(dir, 2);
+  DoseConfig c = run_config(dir, {"process.machine_speed=20000", "output.snapshot_at_bottom=true"});
+  c.threads = 1;
+  const DoseOutcome full = run_dose(c, bed, dir / "one.h5", {});
+  const long bottom = static_cast<long>(std::ceil(full.motion.bottom_time() / c.dt - 1e-9));
+  std::vector<fs::path> written;
+  for (const auto& e : fs::directory_iterator(dir / "one.h5.snapshots"))
+    if (e.path().extension() == ".vtu") written.push_back(e.path().filename());
+  std::sort(written.begin(), written.end());
+  char particles[64], tube[64];
+  std::snprintf(particles, sizeof particles, "particles_%09ld.vtu", bottom);
+  std::snprintf(tube, sizeof tube, "tube_%09ld.vtu", bottom);
+  EXPECT_EQ(written, (std::vector<fs::path>{particles, tube}));
+  const Trace t = read_trace(dir / "one.h5");
+  EXPECT_EQ(t.text_attributes.at("bottom_snapshot"), std::string("one.h5.snapshots/") + particles);
+  EXPECT_EQ(t.number_attributes.at("bottom_snapshot_step"), static_cast<double>(bottom));
+  EXPECT_GE(static_cast<double>(bottom) * c.dt, full.motion.bottom_time());
+  EXPECT_LT(static_cast<double>(bottom - 1) * c.dt, full.motion.bottom_time());
+
+  c.snapshot_every = 1000;
+  run_dose(c, bed, dir / "whole.h5", {});
+  std::atomic<bool> stop{false};
+  DoseOptions o;
+  o.stop = &stop;
+  o.progress_seconds = 0.0;
+  const double three_quarters = 1.5 * full.motion.bottom_time(); // after the bottom and some snapshots
+  o.progress = [&](const DoseProgress& p) {
+    if (p.time > three_quarters) stop = true;
+  };
+  ASSERT_TRUE(run_dose(c, bed, dir / "part.h5", o).interrupted);
+  DoseOptions again;
+  again.resume = true;
+  ASSERT_FALSE(run_dose(c, bed, dir / "part.h5", again).interrupted);
+  const auto text = [](const fs::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (const char* pvd : {"particles.pvd", "tube.pvd"}) {
+    const std::string whole = text(dir / "whole.h5.snapshots" / pvd);
+    EXPECT_GT(std::count(whole.begin(), whole.end(), '\n'), 8) << pvd; // several snapshots and the bottom
+    EXPECT_EQ(text(dir / "part.h5.snapshots" / pvd), whole) << pvd;
+  }
   fs::remove_all(dir);
 }

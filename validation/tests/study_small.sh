@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # `dosator study` end to end on validation/studies/ci_gap (3 doses of ci run 1 on one shared bed): exit 0;
 # summary.csv ascending in x; the point at the suite's own gap (0.6 mm) is the ci gate's reference run 1
-# bitwise (the same bed and run: an independent value); a second run reuses everything; a key the run
-# configuration does not know is refused by name before anything runs.
+# bitwise (the same bed and run: an independent value; the study's snapshot at the end of dipping changes no
+# bit); each point's plug slice is drawn; a second run reuses everything; a key the run configuration does
+# not know is refused by name before anything runs.
 set -euo pipefail
 program=$1
 work=$2
@@ -28,6 +29,10 @@ with h5py.File(ref, "r") as b:
 print("study_small: the 0.6 mm point is the reference run 1 bitwise; final masses", mass)
 PY
 test -s "$work/w/report/study.png"
+for x in 4e-04 6e-04 0.001; do
+  test -s "$work/w/report/slice_x_$x.png"
+  grep -q '^all,0\.[0-9]' "$work/w/report/slice_x_$x.csv"
+done
 grep -q "This engine:" "$work/w/report/README.md"
 
 "$program" study "$study" --work "$work/w" --jobs 2 --threads 1 >"$work/second.log"

@@ -3,7 +3,10 @@
 #include "dosator/io/atomic_file.hpp"
 
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 
 namespace dosator {
@@ -29,12 +32,23 @@ std::string xml_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-    case '&': out += "&amp;"; break;
-    case '<': out += "&lt;"; break;
-    case '>': out += "&gt;"; break;
-    case '"': out += "&quot;"; break;
-    case '\'': out += "&apos;"; break;
-    default: out += c;
+    case '&':
+      out += "&amp;";
+      break;
+    case '<':
+      out += "&lt;";
+      break;
+    case '>':
+      out += "&gt;";
+      break;
+    case '"':
+      out += "&quot;";
+      break;
+    case '\'':
+      out += "&apos;";
+      break;
+    default:
+      out += c;
     }
   }
   return out;
@@ -43,8 +57,8 @@ std::string xml_escape(const std::string& s) {
 constexpr std::size_t values_per_line = 6;
 
 template <class T, class Put>
-void data_array(std::ostream& out, const char* type, const char* name, int components, const std::vector<T>& v,
-                Put put) {
+void data_array(std::ostream& out, const char* type, const char* name, int components,
+                const std::vector<T>& v, Put put) {
   out << "        <DataArray type=\"" << type << "\"";
   if (name != nullptr) out << " Name=\"" << name << "\"";
   if (components != 1) out << " NumberOfComponents=\"" << components << "\"";
@@ -60,13 +74,16 @@ void data_array(std::ostream& out, const char* type, const char* name, int compo
 
 void header(std::ostream& out, std::size_t points, std::size_t cells) {
   out << "<?xml version=\"1.0\"?>\n"
-         "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+         "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+         "header_type=\"UInt64\">\n"
          "  <UnstructuredGrid>\n"
-         "    <Piece NumberOfPoints=\"" << points << "\" NumberOfCells=\"" << cells << "\">\n";
+         "    <Piece NumberOfPoints=\""
+      << points << "\" NumberOfCells=\"" << cells << "\">\n";
 }
 
-void points_and_cells(std::ostream& out, const std::vector<Vec3>& points, const std::vector<std::int64_t>& connectivity,
-                      const std::vector<std::int64_t>& offsets, const std::vector<std::uint8_t>& types) {
+void points_and_cells(std::ostream& out, const std::vector<Vec3>& points,
+                      const std::vector<std::int64_t>& connectivity, const std::vector<std::int64_t>& offsets,
+                      const std::vector<std::uint8_t>& types) {
   out << "      <Points>\n";
   data_array(out, "Float64", "Points", 3, points, put_vec3);
   out << "      </Points>\n"
@@ -91,7 +108,8 @@ void write_particles_vtu(const std::filesystem::path& path, const Particles& p) 
       p.material.size() != n)
     throw std::invalid_argument(path.string() + ": particle arrays of different lengths");
   std::vector<double> diameter(n);
-  for (std::size_t i = 0; i < n; ++i) diameter[i] = 2.0 * p.radius[i];
+  for (std::size_t i = 0; i < n; ++i)
+    diameter[i] = 2.0 * p.radius[i];
   std::vector<std::int64_t> connectivity(n), offsets(n);
   for (std::size_t i = 0; i < n; ++i) {
     connectivity[i] = static_cast<std::int64_t>(i);
@@ -142,12 +160,69 @@ std::string pvd_text(const std::vector<PvdCollection::Entry>& entries) {
   char time[32];
   for (const auto& e : entries) {
     std::snprintf(time, sizeof time, "%.17g", e.time);
-    s += "    <DataSet timestep=\"" + std::string(time) + "\" group=\"\" part=\"0\" file=\"" + xml_escape(e.file) +
-         "\"/>\n";
+    s += "    <DataSet timestep=\"" + std::string(time) + "\" group=\"\" part=\"0\" file=\"" +
+         xml_escape(e.file) + "\"/>\n";
   }
   s += "  </Collection>\n"
        "</VTKFile>\n";
   return s;
+}
+
+namespace {
+
+std::string xml_unescape(const std::string& s) {
+  static const std::pair<const char*, char> names[] = {
+      {"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&apos;", '\''}};
+  std::string out;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    bool named = false;
+    for (const auto& [name, c] : names)
+      if (s.compare(k, std::char_traits<char>::length(name), name) == 0) {
+        out += c;
+        k += std::char_traits<char>::length(name) - 1;
+        named = true;
+        break;
+      }
+    if (!named) out += s[k];
+  }
+  return out;
+}
+
+// The value of attribute `name="..."` in `line`, or false.
+bool attribute(const std::string& line, const std::string& name, std::string& value) {
+  const std::string key = " " + name + "=\"";
+  const std::size_t start = line.find(key);
+  if (start == std::string::npos) return false;
+  const std::size_t end = line.find('"', start + key.size());
+  if (end == std::string::npos) return false;
+  value = line.substr(start + key.size(), end - start - key.size());
+  return true;
+}
+
+std::vector<PvdCollection::Entry> read_entries(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) return {};
+  std::ostringstream text;
+  text << in.rdbuf();
+  return pvd_entries(text.str());
+}
+
+} // namespace
+
+std::vector<PvdCollection::Entry> pvd_entries(const std::string& text) {
+  std::vector<PvdCollection::Entry> entries;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    std::string time, file;
+    if (line.find("<DataSet ") == std::string::npos || !attribute(line, "timestep", time) ||
+        !attribute(line, "file", file) || line.find("/>") == std::string::npos)
+      continue;
+    char* end = nullptr;
+    const double t = std::strtod(time.c_str(), &end);
+    if (end == time.c_str() || *end != '\0') continue;
+    entries.push_back({t, xml_unescape(file)});
+  }
+  return entries;
 }
 
 PvdCollection::PvdCollection(std::filesystem::path directory) : directory_(std::move(directory)) {}
@@ -164,6 +239,15 @@ void PvdCollection::add_particles(double time, const std::filesystem::path& file
   const std::string text = pvd_text(next);
   write_file_atomically(particles_pvd(), [&](std::ostream& out) { out << text; });
   particles_ = std::move(next); // recorded only once it is on disk
+}
+
+void PvdCollection::continue_until(double time) {
+  const auto earlier = [time](std::vector<Entry> entries) {
+    std::erase_if(entries, [time](const Entry& e) { return !(e.time <= time); });
+    return entries;
+  };
+  particles_ = earlier(read_entries(particles_pvd()));
+  tube_ = earlier(read_entries(tube_pvd()));
 }
 
 void PvdCollection::add_tube(double time, const std::filesystem::path& file) {

@@ -71,6 +71,7 @@ DoseConfig load_dose_config(const std::filesystem::path& file, const std::vector
   c.snapshot_every = r.integer("output.snapshot_every", c.snapshot_every);
   if (c.snapshot_every < 0) r.fail("output.snapshot_every", "must be >= 0 (steps; 0 = no snapshots)");
   c.snapshot_dir = r.string("output.snapshot_dir", "");
+  c.snapshot_at_bottom = r.boolean("output.snapshot_at_bottom", c.snapshot_at_bottom);
   c.checkpoint_minutes = r.number("output.checkpoint_minutes", c.checkpoint_minutes);
   require_positive(c.checkpoint_minutes, r.context("output"), "checkpoint_minutes");
   r.finish();
@@ -171,6 +172,7 @@ private:
   double slot_z(int slot) const { return sim_.wall_slot_force(tube_wall, slot).z; }
   void record(); // one trace sample
   void sample(long k, long total_steps);
+  bool snapshot_due(long k, long total_steps) const;
   Trace trace() const;
   void save_checkpoint() const;
   void report_progress(long k, long total_steps, double end_time, Clock::time_point now);
@@ -191,6 +193,7 @@ private:
   SnapshotWriter snapshots_;
   TraceRecorder recorder_;
   ChamberContents chamber_;
+  long bottom_step_ = -1; // output.snapshot_at_bottom: the step of the end of dipping, else -1
   Clock::time_point last_progress_ = start_;
   long progress_steps_ = 0;
 };
@@ -210,6 +213,9 @@ DoseRun::DoseRun(const DoseConfig& c, const std::filesystem::path& bed_path, con
   lock_.remove_stale_temporaries(checkpoint_.file);
   memory_phase("dose: bed read, simulation made");
   define_rows();
+  // The end of dipping: the first step at or after the motion's turning point (z = z_e, Eq. 27), the same
+  // rounding as the step count of the whole run (run()).
+  if (c.snapshot_at_bottom) bottom_step_ = static_cast<long>(std::ceil(motion_.bottom_time() / c.dt - 1e-9));
   if (options.resume)
     resume();
   else
@@ -269,6 +275,7 @@ void DoseRun::resume() {
   check_particles(p.state.particles, bed_particle_limits(bed_, false), checkpoint_.file.string());
   sim_.restore(std::move(p.state));
   recorder_.restore(p.partial, checkpoint_.file);
+  snapshots_.resume(sim_.time());
   if (auto w = p.partial.number_attributes.find("wall_seconds"); w != p.partial.number_attributes.end())
     wall_before_ = w->second;
 }
@@ -278,11 +285,16 @@ void DoseRun::record() {
   recorder_.record();
 }
 
-// After step k: a trace sample every output_every steps, a snapshot every snapshot_every, both at the end.
+// A snapshot after step k: every snapshot_every steps and at the end, and at the end of dipping if asked.
+bool DoseRun::snapshot_due(long k, long total_steps) const {
+  if (k == bottom_step_) return true;
+  return c_.snapshot_every > 0 && (k % c_.snapshot_every == 0 || k == total_steps);
+}
+
+// After step k: a trace sample every output_every steps and at the end; the snapshots that are due.
 void DoseRun::sample(long k, long total_steps) {
   if (k % c_.output_every == 0 || k == total_steps) record();
-  if (c_.snapshot_every > 0 && (k % c_.snapshot_every == 0 || k == total_steps))
-    snapshots_.write(sim_, *tube_);
+  if (snapshot_due(k, total_steps)) snapshots_.write(sim_, *tube_);
 }
 
 Trace DoseRun::trace() const {
@@ -298,6 +310,13 @@ Trace DoseRun::trace() const {
   t.number_attributes["bed_height"] = bed_.bed_height;
   t.number_attributes["gap"] = c_.gap;
   t.number_attributes["z0"] = motion_.z0;
+  if (bottom_step_ >= 0) { // where `dosator slice TRACE` finds the end of dipping (relative to the trace)
+    t.number_attributes["bottom_snapshot_step"] = static_cast<double>(bottom_step_);
+    const std::filesystem::path file = std::filesystem::absolute(snapshots_.particles_file(bottom_step_));
+    const std::filesystem::path relative =
+        file.lexically_relative(std::filesystem::absolute(out_).parent_path());
+    t.text_attributes["bottom_snapshot"] = relative.empty() ? file.string() : relative.generic_string();
+  }
   t.number_attributes["machine_speed"] = c_.machine_speed;
   t.number_attributes["inner_diameter"] = geometry_.inner_diameter;
   t.number_attributes["chamber_length"] = geometry_.chamber_length;
@@ -361,7 +380,7 @@ DoseOutcome DoseRun::run() {
   const long total_steps = static_cast<long>(std::ceil(end_time / c_.dt - 1e-9));
   if (sim_.step_count() == 0) {
     record();
-    if (c_.snapshot_every > 0) snapshots_.write(sim_, *tube_);
+    if (c_.snapshot_every > 0 || bottom_step_ == 0) snapshots_.write(sim_, *tube_);
   }
   DoseOutcome outcome;
   auto last_checkpoint = Clock::now();

@@ -28,14 +28,19 @@ void write_mesh_vtu(const std::filesystem::path& path, const std::vector<Vec3>& 
 class PvdCollection {
 public:
   struct Entry {
-    double time = 0.0;      // [s]
-    std::string file;       // as written into the .pvd
+    double time = 0.0; // [s]
+    std::string file;  // as written into the .pvd
   };
 
   explicit PvdCollection(std::filesystem::path directory);
 
   void add_particles(double time, const std::filesystem::path& file);
   void add_tube(double time, const std::filesystem::path& file);
+  // A resumed run: take over the entries of the .pvd files already in `directory` whose time is <= `time`
+  // (the snapshots written up to the checkpoint the run continues from; later ones are written again), so
+  // that the collections keep the snapshots of the run's earlier segments. Files that are absent or hold
+  // no readable entry give none; nothing is written here.
+  void continue_until(double time);
 
   const std::vector<Entry>& particles() const { return particles_; }
   const std::vector<Entry>& tube() const { return tube_; }
@@ -51,5 +56,8 @@ private:
 
 // The .pvd text of a series (exposed for tests and tools).
 std::string pvd_text(const std::vector<PvdCollection::Entry>& entries);
+// The entries of a .pvd text as pvd_text writes it (times read back exactly: written at %.17g); lines that
+// are not a complete DataSet element are skipped.
+std::vector<PvdCollection::Entry> pvd_entries(const std::string& text);
 
 } // namespace dosator

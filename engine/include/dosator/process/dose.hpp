@@ -31,9 +31,10 @@ struct DoseConfig {
   double settle_after = 0;   // extra simulated time at z0 after the withdrawal [s]
   TubeGeometry tube;         // axis at the box centre; length 0 = long enough to stay above the bed
   // output
-  long output_every = 500;  // steps between trace samples
-  long snapshot_every = 0;  // steps between ParaView snapshots (0 = none)
-  std::string snapshot_dir; // default: <trace>.snapshots
+  long output_every = 500;         // steps between trace samples
+  long snapshot_every = 0;         // steps between ParaView snapshots (0 = none)
+  std::string snapshot_dir;        // default: <trace>.snapshots
+  bool snapshot_at_bottom = false; // one snapshot at the end of dipping (the tube's lowest point; Fig. 21)
   double checkpoint_minutes = 10;
   std::string source = "run", toml_text;
 };
