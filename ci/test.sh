@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The test command (README.md): installs what is missing, builds, runs the CI test labels
-# (unit, verification, validation, faults, peer: LIGGGHTS runs our decks), builds and runs an outside project against an install (ci/consumer),
+# (unit, verification, validation, faults, peer: LIGGGHTS runs our decks, scripts: the plot scripts' numbers), builds and runs an outside project against an install (ci/consumer),
 # then the unit tests again under AddressSanitizer and UndefinedBehaviorSanitizer, then the static checks.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -16,8 +16,8 @@ export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 
 echo "== Release build"
 "$root/ci/build.sh" "$root/build"
-echo "== Tests: unit, verification, validation, faults, peer"
-ctest --test-dir "$root/build" -L 'unit|verification|validation|faults|peer' --output-on-failure -j"$(nproc)"
+echo "== Tests: unit, verification, validation, faults, peer, scripts"
+ctest --test-dir "$root/build" -L 'unit|verification|validation|faults|peer|scripts' --output-on-failure -j"$(nproc)"
 
 echo "== Installed package: an outside project (ci/consumer) builds and runs against cmake --install"
 rm -rf "$root/build/install-test" "$root/build/consumer"
