@@ -135,3 +135,35 @@ TEST_F(VtkOutput, PvdCollectionIsRewrittenOnEveryUpdate) {
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos);
 }
+
+// A resumed run takes over the entries up to its checkpoint's time: exactly those, with times bitwise as
+// written (%.17g round-trips) and names with XML's special characters unescaped; a collection that is
+// damaged or absent gives none, and the next add writes a complete one.
+TEST_F(VtkOutput, PvdCollectionContinuesUpToATime) {
+  const double t1 = 0.1 + 0.2, t2 = 1.0 / 3.0;
+  {
+    PvdCollection c(dir);
+    c.add_particles(0.0, "p0.vtu");
+    c.add_particles(t1, "a \"quoted\" <name> & 'more'.vtu");
+    c.add_particles(t2, "p2.vtu");
+    c.add_tube(t1, "t1.vtu");
+  }
+  PvdCollection resumed(dir);
+  resumed.continue_until(t1);
+  ASSERT_EQ(resumed.particles().size(), 2u);
+  EXPECT_EQ(resumed.particles()[1].file, "a \"quoted\" <name> & 'more'.vtu");
+  EXPECT_EQ(resumed.particles()[1].time, t1); // exact: the same double
+  ASSERT_EQ(resumed.tube().size(), 1u);
+  resumed.add_particles(t2, "p2.vtu");
+  EXPECT_EQ(pvd_entries(slurp(resumed.particles_pvd())).size(), 3u);
+
+  test::spit(dir / "tube.pvd", "<VTKFile><Collection><DataSet timestep=\"x\" file=\"t.vtu\"/>"); // damaged
+  PvdCollection damaged(dir);
+  damaged.continue_until(1.0);
+  EXPECT_TRUE(damaged.tube().empty());
+  EXPECT_EQ(damaged.particles().size(), 3u);
+  fs::remove(dir / "particles.pvd");
+  PvdCollection absent(dir);
+  absent.continue_until(1.0);
+  EXPECT_TRUE(absent.particles().empty());
+}
