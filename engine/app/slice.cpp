@@ -59,7 +59,11 @@ void draw_slice(const SliceFiles& in, const fs::path& png, const fs::path& csv, 
                                      "--title",
                                      title};
     if (!csv_tmp.empty()) argv.insert(argv.end(), {"--csv", csv_tmp.string()});
-    if (pixel > 0) argv.insert(argv.end(), {"--pixel", std::to_string(pixel)});
+    if (pixel > 0) { // %.17g: std::to_string's fixed six decimals would pass 1e-7 m as 0
+      char text[32];
+      std::snprintf(text, sizeof text, "%.17g", pixel);
+      argv.insert(argv.end(), {"--pixel", text});
+    }
     const int status = run_child(argv); // an argument list, no shell (io/child_process.hpp)
     if (status != 0) throw std::runtime_error(script + ": exited with status " + std::to_string(status));
   };
@@ -111,7 +115,7 @@ Subcommand add_slice(CLI::App& app) {
        "a trace of a dose run with output.snapshot_at_bottom = true, or a particles_<step>.vtu snapshot")
       ->required();
   c->add_option("--out", a->out, "PNG to write")->required();
-  c->add_option("--csv", a->csv, "area fraction per row of the chamber's height (CSV) to write");
+  c->add_option("--csv", a->csv, "area fraction per height bin of the chamber (CSV) to write");
   c->add_option("--pixel", a->pixel,
                 "raster pixel for the area fraction [m] (default: a tenth of the smallest "
                 "radius)")

@@ -23,6 +23,14 @@ tube=${snaps[0]/particles_/tube_}
 [ -s slice.png ] || fail "slice.png not written"
 grep -q '^all,0\.[0-9]' slice.csv || fail "slice.csv has no overall fraction: $(tail -1 slice.csv)"
 grep -q "area fraction of the chamber's section" slice.log || fail "no summary line: $(cat slice.log)"
+# --pixel reaches the script as given: at 2e-7 m (a 2,500 x 2,500 raster of the 0.5 mm chamber; a fixed
+# six-decimal formatting would pass 0 and the default pixel) the fraction differs from the default pixel's
+# only by the raster error, and the run is not the default's bit for bit.
+"$program" slice trace.h5 --out fine.png --csv fine.csv --pixel 2e-7 > fine.log 2>&1 || fail "slice --pixel: $(tail -1 fine.log)"
+default=$(sed -n 's/^all,//p' slice.csv) fine=$(sed -n 's/^all,//p' fine.csv)
+[ "$default" != "$fine" ] || fail "--pixel 2e-7 gave the default pixel's fraction ($fine)"
+awk -v a="$default" -v b="$fine" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d < 0.02) }' ||
+  fail "--pixel 2e-7 fraction $fine far from the default's $default"
 
 # expect_refused CODE WHAT COMMAND...: exit CODE, the message names WHAT, no --out left behind.
 expect_refused() {
