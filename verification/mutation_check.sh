@@ -27,16 +27,22 @@ run_gate "$ROOT" "$SCRATCH/baseline-build" > "$SCRATCH/baseline.failed"
 echo "baseline: $(wc -l < "$SCRATCH/baseline.failed") failing tests"
 rc=0
 mutate damping_sign engine/include/dosator/contact/hertz.hpp \
-  's/const double repulsive = spring - gamma_n \* normal_velocity;/const double repulsive = spring + gamma_n * normal_velocity;/' || rc=1
+  's/const T repulsive = spring - gamma_n \* normal_velocity;/const T repulsive = spring + gamma_n * normal_velocity;/' || rc=1
 # (the Luding damping sign: second mutant of the same class)
 mutate damping_sign_luding engine/include/dosator/contact/luding.hpp \
-  's/const double fn = f - gamma_n \* normal_velocity + p.f0;/const double fn = f + gamma_n * normal_velocity + p.f0;/' || rc=1
+  's/const T fn = f - gamma_n \* normal_velocity + p.f0;/const T fn = f + gamma_n * normal_velocity + p.f0;/' || rc=1
 # F_0 switched on one step late (history flag): an O(dt) error of the size of the crossing-phase noise, which
 # delta_max, F_max, t_c, the f_n trace and the raw e all pass; the phase-corrected restitution catches it.
 mutate cohesion_one_step_late engine/include/dosator/contact/hertz.hpp \
-  's|ContactHistory\& /\*history\*/|ContactHistory\& history|;s|const double f0 = -p.cohesion_coefficient \* r3;  |const double f0 = history.delta_max > 0.0 ? -p.cohesion_coefficient * r3 : 0.0; history.delta_max = k.overlap; |' || rc=1
+  's|ContactHistoryOf<T>\& /\*history\*/|ContactHistoryOf<T>\& history|;s|T f0 = -p.cohesion_coefficient \* r3;|T f0 = select(history.delta_max > 0.0, -p.cohesion_coefficient * r3, T(0.0)); history.delta_max = k.overlap;|' || rc=1
 mutate no_tangential_torque engine/src/core/simulation.cpp \
   's/p.torque\[i\] -= p.radius\[i\] \* cross(wc.normal, c.tangential);/(void)0;/' || rc=1
 mutate wall_r_eff_half engine/src/core/simulation.cpp \
   's/k.effective_radius = p.radius\[i\]; \/\/ R_wall/k.effective_radius = 0.5 * p.radius[i]; \/\/ R_wall/' || rc=1
+# The cohesion range (hertz.cohesion_range): a wall asked for the bare radius misses the pull apart; the
+# compaction's reach cut back to contact drops the pairs apart (the hertz_cohesion_range_* cases).
+mutate range_wall_bare_radius engine/src/core/simulation.cpp \
+  's/if (!wall.contact(static_cast<int>(s), p.position\[i\], reach, wc)) {/if (!wall.contact(static_cast<int>(s), p.position[i], p.radius[i], wc)) {/' || rc=1
+mutate range_compaction_contact_only engine/src/core/simulation.cpp \
+  's/const double reach = sum_r + range;$/const double reach = sum_r;/' || rc=1
 exit $rc

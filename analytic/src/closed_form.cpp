@@ -6,6 +6,7 @@
 #include <gsl/gsl_roots.h>
 #include <gsl/gsl_sf_gamma.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -106,6 +107,24 @@ double hertz_equilibrium_overlap(double youngs_eff, double r_eff, double load, d
   if (net <= 0.0) throw std::invalid_argument("hertz_equilibrium_overlap: no compressive load");
   const double guess = std::pow(net / a, 2.0 / 3.0);
   return brent([&](double d) { return a * std::pow(d, 1.5) + f0 - load; }, 0.5 * guess, 2.0 * guess);
+}
+
+double hertz_range_impact_overlap(double youngs_eff, double r_eff, double mass, double approach_speed,
+                                  double f0, double range) {
+  // Work-energy theorem from delta_n = -s_c to the turning point: the Hertz spring stores
+  // int_0^d 4/3 Y sqrt(R) x^1.5 dx = 8/15 Y sqrt(R) d^2.5; the constant attraction |F_0| does work over s_c +
+  // d.
+  const double b = 8.0 / 15.0 * youngs_eff * std::sqrt(r_eff);
+  const double pull = std::fabs(f0);
+  const double kinetic = 0.5 * mass * approach_speed * approach_speed;
+  if (!(kinetic + pull * range > 0.0))
+    throw std::invalid_argument("hertz_range_impact_overlap: no energy to store");
+  auto balance = [&](double d) { return b * std::pow(d, 2.5) - pull * (range + d) - kinetic; };
+  // balance(0) < 0; above hi = max of the roots of b d^2.5 = 2 pull d and of b d^2.5 = 2 (kinetic + pull s_c)
+  // it is positive, since there b d^2.5 - pull d >= b d^2.5 / 2 >= kinetic + pull s_c.
+  const double hi =
+      std::max(std::pow(2.0 * pull / b, 2.0 / 3.0), std::pow(2.0 * (kinetic + pull * range) / b, 0.4));
+  return brent(balance, 0.0, 1.000001 * hi);
 }
 
 double luding_equilibrium_overlap(const LudingParameters& p, double r_eff, double load) {

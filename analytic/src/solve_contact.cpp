@@ -41,6 +41,8 @@ std::string_view to_string(EventKind k) {
   switch (k) {
   case EventKind::contact_start: return "contact_start";
   case EventKind::contact_end: return "contact_end";
+  case EventKind::range_start: return "range_start";
+  case EventKind::range_end: return "range_end";
   case EventKind::overlap_maximum: return "overlap_maximum";
   case EventKind::luding_branch: return "luding_branch";
   case EventKind::delta_max_reset: return "delta_max_reset";
@@ -58,7 +60,7 @@ constexpr double inf = std::numeric_limits<double>::infinity();
 // rx = x_i - x_j, h = z_i - z_j - (R_i + R_j) (wall: z_i - R_i, the surface gap).
 enum : int { RX, H, VXI, VZI, WI, VXJ, VZJ, WJ, S, NY };
 // Root functions, all with direction -1 (a root is a crossing from + to -).
-enum : int { G_CONTACT, G_TURN, G_BRANCH_A, G_BRANCH_B, G_TANG, NR };
+enum : int { G_CONTACT, G_TURN, G_BRANCH_A, G_BRANCH_B, G_TANG, G_RANGE, NR };
 
 struct Kin {
   double nx = 0, nz = 1; // contact normal, partner -> i
@@ -72,6 +74,7 @@ struct Kin {
 
 struct Discrete {
   bool contact = false;
+  bool in_range = false; // apart (delta_n < 0) within the Hertz cohesion range s_c: F_0 alone acts
   LudingBranch branch = LudingBranch::none;
   double delta_max = 0.0;
   TangentialState tang = TangentialState::none;
@@ -124,6 +127,7 @@ private:
   double ri_ = 0, rj_ = 0, rsum_ = 0, mi_ = 0, mj_ = 0, ii_ = 0, ij_ = 0, meff_ = 0, reff_ = 0, g_ = 0;
   // Hertz (Eq. 9-15, NOTES 1-2): k_n delta = a delta^1.5, gamma_n = cg delta^0.25, k_t = kk delta^0.5
   double ha_ = 0, hcg_ = 0, hkk_ = 0, hbeta_ = 0, hf0_ = 0;
+  double hsc_ = 0; // cohesion range s_c: F_0 acts while delta_n >= -s_c (0: in contact only)
   // Luding (NOTES 3-4)
   double dstar_ = inf, lgam_ = 0, lkt_ = 0, lgt_ = 0;
   bool plastic_ = false;
@@ -158,6 +162,7 @@ void Solver::setup() {
     hcg_ = -2.0 * std::sqrt(5.0 / 6.0) * hbeta_ * std::sqrt(2.0 * ye * std::sqrt(reff_) * meff_);
     hkk_ = 8.0 * ge * std::sqrt(reff_);                         // Eq. 12: k_t = 8 G sqrt(R delta)
     hf0_ = hertz_cohesion_force(p.bond_number, c_.density, reff_); // Eq. 15, NOTES 2
+    hsc_ = p.cohesion_range;
     mu_s_ = mu_d_ = p.friction;
     hold_ = true;
   } else {
@@ -257,7 +262,10 @@ double Solver::delta_max_from_cohesive(double delta) const {
 
 Loads Solver::loads(const double* y, const Kin& k, const Discrete& s) const {
   Loads L;
-  if (!s.contact) return L;
+  if (!s.contact) {
+    if (s.in_range) L.fn = hf0_; // within the cohesion range: F_0 alone, no tangential force
+    return L;
+  }
   const double dl = std::max(k.delta, 0.0);
   const double ddot = -k.vn;
   double mu_lim = mu_d_;
@@ -331,6 +339,8 @@ void Solver::roots(double, const double* y, double* g) {
   for (int i = 0; i < NR; ++i) g[i] = 1.0;
   if (!st_.contact) {
     g[G_CONTACT] = -k.delta;
+    // Entering the range: delta + s_c rises through 0; leaving it: falls through 0.
+    if (hsc_ > 0.0) g[G_RANGE] = st_.in_range ? k.delta + hsc_ : -(k.delta + hsc_);
     return;
   }
   g[G_CONTACT] = k.delta;
@@ -422,8 +432,14 @@ void Solver::handle(double t, double* y, const int* found, Trace& tr) {
   Kin k = kin(y);
   Summary& sm = tr.summary;
   if (!st_.contact) {
+    if (found[G_RANGE] && !found[G_CONTACT]) {
+      st_.in_range = !st_.in_range;
+      push(tr, Event{t, st_.in_range ? EventKind::range_start : EventKind::range_end}, y);
+      return;
+    }
     if (!found[G_CONTACT]) return;
     st_.contact = true;
+    st_.in_range = false;
     y[S] = 0.0;
     if (!hertz_) st_.branch = initial_branch(y, k, st_);
     choose_tangential(y, st_);
@@ -447,6 +463,7 @@ void Solver::handle(double t, double* y, const int* found, Trace& tr) {
       sm.omega_y_after = y[WI];
     }
     st_ = Discrete{};
+    st_.in_range = hsc_ > 0.0; // at delta_n = 0, inside the range
     y[S] = 0.0;
     return;
   }
@@ -598,6 +615,8 @@ Trace Solver::run() {
       tr.summary.first_contact_start = 0.0;
       tr.summary.v_n_before = k.vn;
       push(tr, Event{0.0, EventKind::contact_start}, y);
+    } else {
+      st_.in_range = hsc_ > 0.0 && k.delta >= -hsc_;
     }
   }
 

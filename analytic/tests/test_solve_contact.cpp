@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace da = dosator::analytic;
 using dosator::ContactCase;
@@ -143,6 +144,49 @@ TEST(SolveContact, HertzStaysInContact) {
     const double e0 = energy(tr.samples.front());
     for (const auto& s : tr.samples)
       EXPECT_NEAR(energy(s), e0, 1e-7 * m * c.gravity * d_eq);
+  }
+}
+
+// (2b) Hertz with a cohesion range s_c (F_0 from delta_n = -s_c on, no damping), wall and fixed particle:
+// the events come in the order range_start, contact_start, overlap_maximum, contact_end, range_end, at
+// delta_n = -s_c, 0, 0, -s_c; the largest overlap is the work-energy balance of the closed form (an
+// independent root of its own equation) and the pair leaves the range at its approach speed (the motion is
+// conservative). Solved at rtol 1e-12: the exit speed's global error is then 5e-10 relative (2e-8 at the
+// default 1e-10, proportional to rtol: the range triples the integrated time of (1)); 1e-8 and 1e-9 below.
+TEST(SolveContact, HertzCohesionRangeImpact) {
+  for (PartnerKind partner : {PartnerKind::wall, PartnerKind::particle}) {
+    ContactCase c = hertz_case(partner);
+    c.hertz.bond_number = 400.0;
+    c.hertz.cohesion_range = 1e-6;
+    c.gap = 1.5e-6;
+    c.duration = 8e-5;
+    da::SolveOptions tight;
+    tight.rtol = 1e-12;
+    const auto tr = da::solve_contact(c, tight);
+    SCOPED_TRACE(partner == PartnerKind::wall);
+    std::vector<da::EventKind> kinds;
+    for (const auto& e : tr.events)
+      kinds.push_back(e.kind);
+    const std::vector<da::EventKind> expected{da::EventKind::range_start, da::EventKind::contact_start,
+                                              da::EventKind::overlap_maximum, da::EventKind::contact_end,
+                                              da::EventKind::range_end};
+    ASSERT_EQ(kinds, expected);
+    EXPECT_NEAR(tr.events[0].delta_n, -1e-6, 1e-8 * 1e-6);
+    EXPECT_NEAR(tr.events[4].delta_n, -1e-6, 1e-8 * 1e-6);
+    const double r_eff =
+        partner == PartnerKind::wall ? c.radius : da::effective_radius(c.radius, c.partner_radius);
+    const double f0 = da::hertz_cohesion_force(c.hertz.bond_number, c.density, r_eff);
+    EXPECT_NEAR(tr.events[0].f_n, f0, 1e-12 * std::fabs(f0)) << "F_0 alone inside the range";
+    const double m = da::sphere_mass(c.density, c.radius); // fixed partner: i moves with F/m_i
+    const double d_max = da::hertz_range_impact_overlap(da::effective_youngs(c.hertz), r_eff, m, 0.1, f0,
+                                                        c.hertz.cohesion_range);
+    EXPECT_NEAR(tr.summary.max_overlap, d_max, 1e-8 * d_max);
+    // |v_z| at the range's edges: the approach speed, in and out.
+    EXPECT_NEAR(tr.events[0].v_n, -0.1, 1e-9 * 0.1);
+    EXPECT_NEAR(tr.events[4].v_n, 0.1, 1e-9 * 0.1);
+    EXPECT_NEAR(tr.samples.back().v_z, 0.1, 1e-9 * 0.1);
+    // Faster at contact than at the range's edge: 1/2 v^2 grows by |F_0| s_c / m.
+    EXPECT_NEAR(-tr.events[1].v_n, std::sqrt(0.01 + 2.0 * std::fabs(f0) * 1e-6 / m), 1e-9 * 0.1);
   }
 }
 

@@ -115,3 +115,50 @@ TEST(HertzKernel, CohesionScalesWithReducedSphere) {
   expect_rel(f_pair, -400.0 * weight_reduced, 1e-9, "pair pull-off");
   expect_rel(f_wall / f_pair, 8.0, 1e-9, "wall / pair pull-off");
 }
+
+// Protects the cohesion range (hertz.cohesion_range, hertz.hpp): apart by up to s_c the pair feels F_0 alone
+// (no spring, no damping, no tangential force, the spring history cleared), beyond it nothing; mixing is the
+// mean for two particles and the wall's own value for a wall. Exact: F_0 is one product (1e-12).
+TEST(HertzKernel, CohesionRangeActsApartUpToTheRange) {
+  HertzParameters a = hertz_material_a(), b = hertz_material_b();
+  a.cohesion_range = 2e-6;
+  b.cohesion_range = 1e-6;
+  const HertzPairParameters pp = mix_hertz(a, b, false, kRho);
+  EXPECT_EQ(pp.cohesion_range, 1.5e-6);
+  EXPECT_EQ(mix_hertz(a, b, true, kRho).cohesion_range, 1e-6) << "a wall carries its own range";
+  EXPECT_EQ(interaction_range(pp), 1.5e-6);
+  EXPECT_EQ(interaction_range(LudingPairParameters{}), 0.0) << "Luding acts in contact only";
+  const double f0 = -250.0 * kRho * 9.81 * 4.0 / 3.0 * std::numbers::pi * kReff * kReff * kReff;
+  for (double gap : {1e-9, 7e-7, 1.5e-6}) // inside, and at the edge (inclusive)
+    for (double v : {-0.4, 0.25}) {
+      PairKinematics k;
+      k.normal = {0, 0, 1};
+      k.overlap = -gap;
+      k.relative_velocity = {0.3, -0.1, v}; // a tangential part, which must load nothing
+      k.effective_radius = kReff;
+      k.effective_mass = kMeff;
+      ContactHistory h;
+      h.spring = {1e-7, 2e-7, 0.0};
+      h.sliding = 1;
+      const ContactForce c = HertzLaw::evaluate(k, pp, h, 1e-8);
+      expect_rel(c.normal_force, f0, kExact, "F_0 apart within the range");
+      EXPECT_EQ(c.force.x, 0.0);
+      EXPECT_EQ(c.force.y, 0.0);
+      EXPECT_EQ(c.tangential.x, 0.0);
+      EXPECT_EQ(h.spring.x, 0.0) << "the spring starts afresh at the next contact";
+      EXPECT_EQ(h.spring.y, 0.0);
+      EXPECT_EQ(h.sliding, 0);
+    }
+  PairKinematics far;
+  far.normal = {0, 0, 1};
+  far.overlap = -1.6e-6; // beyond this pair's range (a wider table entry may have kept it in the loop)
+  far.effective_radius = kReff;
+  far.effective_mass = kMeff;
+  ContactHistory h;
+  EXPECT_EQ(HertzLaw::evaluate(far, pp, h, 1e-8).normal_force, 0.0);
+  // In contact the range changes nothing: the same bits as without it.
+  HertzPairParameters p0 = pp;
+  p0.cohesion_range = 0.0;
+  for (double delta : {1e-9, 2e-6})
+    EXPECT_EQ(evaluate(pp, delta, -0.3).normal_force, evaluate(p0, delta, -0.3).normal_force);
+}

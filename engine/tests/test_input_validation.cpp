@@ -115,6 +115,12 @@ TEST(Validation, HertzParametersRejected) {
       {"mu < 0", [](HertzParameters& p) { p.friction = -0.25; }, {"friction = -0.25", ">= 0 and finite"}},
       {"mu nan", [](HertzParameters& p) { p.friction = kNaN; }, {"friction = nan", ">= 0 and finite"}},
       {"Bo < 0", [](HertzParameters& p) { p.bond_number = -1.0; }, {"bond_number = -1", ">= 0 and finite"}},
+      {"s_c < 0",
+       [](HertzParameters& p) { p.cohesion_range = -2e-6; },
+       {"cohesion_range = -2e-06", ">= 0 and finite"}},
+      {"s_c inf",
+       [](HertzParameters& p) { p.cohesion_range = kInf; },
+       {"cohesion_range = inf", ">= 0 and finite"}},
   };
   for (const auto& c : cases) {
     HertzParameters p;

@@ -227,6 +227,19 @@ TEST(LiggghtsMaterials, SjkrMatchesTheBondCohesionAtTheRestingOverlap) {
   EXPECT_EQ(k.pair(1, 3), 0.0); // no cohesion with the tube
 }
 
+// A Hertz cohesion range (F0 apart, hertz.cohesion_range) has no LIGGGHTS counterpart: SJKR refuses it by key
+// and value; --hertz-cohesion none drops the cohesion with it.
+TEST(LiggghtsMaterials, SjkrRefusesACohesionRange) {
+  MaterialSet m;
+  m.model = ContactModelKind::hertz;
+  m.source = "run.toml";
+  m.particles.hertz.bond_number = 400;
+  m.tube.hertz.cohesion_range = 2.5e-6;
+  const std::string e = thrown([&] { liggghts_materials(m, HertzCohesion::sjkr, 80e-6, 1539.0); });
+  EXPECT_NE(e.find("run.toml: tube.hertz.cohesion_range = 2.5e-06"), std::string::npos) << e;
+  EXPECT_NO_THROW(liggghts_materials(m, HertzCohesion::none, 80e-6, 1539.0));
+}
+
 // ---- motion -----------------------------------------------------------------------------------------------
 
 // A small evaluator of LIGGGHTS' formula grammar as the deck uses it (numbers, `time`, + - * /, unary minus,

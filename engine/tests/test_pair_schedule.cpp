@@ -29,7 +29,9 @@ namespace {
 // spins ~1e4 rad/s, and a little drag (so that the drag start value of each force is not zero). The box is
 // periodic in x: the last slab's rows reach the first slab, whose particles then get contributions in the odd
 // phase, after their own rows' (the case the split of the incoming index exists for).
-std::unique_ptr<Simulation> packed(PairPath path, PairSchedule schedule, std::size_t count = 5000) {
+// range > 0: the Hertz law with that cohesion range (pairs apart within it are evaluated) instead of Luding.
+std::unique_ptr<Simulation> packed(PairPath path, PairSchedule schedule, std::size_t count = 5000,
+                                   double range = 0.0) {
   static std::map<std::size_t, std::pair<Box, Particles>> packings;
   auto [at, fresh] = packings.try_emplace(count);
   if (fresh)
@@ -37,11 +39,14 @@ std::unique_ptr<Simulation> packed(PairPath path, PairSchedule schedule, std::si
   const Box& box = at->second.first;
   const Particles& packing = at->second.second;
   SimulationSettings s;
-  s.model = ContactModelKind::luding;
+  s.model = range > 0.0 ? ContactModelKind::hertz : ContactModelKind::luding;
   s.dt = 5e-8;
   s.gravity = {0, 0, -9.81};
   s.drag_rate = 30.0;
-  auto sim = std::make_unique<Simulation>(box, s, test::cohesive_materials());
+  std::vector<Material> materials = test::cohesive_materials();
+  for (Material& m : materials)
+    m.hertz.cohesion_range = range;
+  auto sim = std::make_unique<Simulation>(box, s, materials);
   sim->set_pair_path(path);
   sim->set_pair_schedule(schedule);
   test::add_moving_particles(*sim, packing);
@@ -55,8 +60,8 @@ struct ThreadCount {
   ~ThreadCount() { omp_set_num_threads(saved); }
 };
 
-void expect_gather_is_slabs(PairPath path, std::size_t count, std::size_t min_slabs) {
-  auto reference = packed(path, PairSchedule::slabs, count);
+void expect_gather_is_slabs(PairPath path, std::size_t count, std::size_t min_slabs, double range = 0.0) {
+  auto reference = packed(path, PairSchedule::slabs, count, range);
   {
     const ThreadCount one(1);
     ASSERT_EQ(reference->parallel_schedule().kind, PairSchedule::slabs);
@@ -64,7 +69,7 @@ void expect_gather_is_slabs(PairPath path, std::size_t count, std::size_t min_sl
   const std::vector<int> thread_counts{1, 2, 3, 5, 8};
   std::vector<std::unique_ptr<Simulation>> runs;
   for (std::size_t r = 0; r < thread_counts.size(); ++r)
-    runs.push_back(packed(path, PairSchedule::gather, count));
+    runs.push_back(packed(path, PairSchedule::gather, count, range));
   ASSERT_GE(reference->neighbour_list().slab_count(), min_slabs);
   const long builds0 = reference->neighbour_list().builds;
   std::size_t separated = 0, touching_before = reference->pair_contact_count();
@@ -104,6 +109,14 @@ TEST(PairSchedule, GatherIsBitwiseTheSlabsOnTheSimdPath) {
   const PairPath widest = available_pair_paths().back();
   if (widest == PairPath::scalar) GTEST_SKIP() << "this build and CPU have no SIMD pair loop";
   expect_gather_is_slabs(widest, 5000, 4);
+}
+
+// The Hertz cohesion range on both paths: the reach of the list and of the compaction, every thread count.
+TEST(PairSchedule, GatherIsBitwiseTheSlabsWithACohesionRange) {
+  for (const PairPath path : {PairPath::scalar, available_pair_paths().back()}) {
+    ASSERT_EQ(packed(path, PairSchedule::slabs, 5000, 2e-6)->neighbour_list().reach, 2e-6);
+    expect_gather_is_slabs(path, 5000, 4, 2e-6);
+  }
 }
 
 // 150 spheres: a periodic ring of 3 cell columns is one slab (neighbour_list.cpp), whose rows reach every

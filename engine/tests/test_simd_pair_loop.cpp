@@ -27,26 +27,31 @@ namespace {
 
 // The shared cohesive pair (packing_fixture.hpp) with Hertz constants that differ between the materials, so
 // that some batches mix pair constants for both laws.
-std::vector<Material> materials(SlipVariant variant) {
+// `range` > 0: Hertz cohesion ranges of range and range / 4 (pair entries of range, 5/8 and 1/4 of it), so
+// that the pair loop keeps pairs apart and some lanes lie beyond their own entry's range.
+std::vector<Material> materials(SlipVariant variant, double range = 0.0) {
   std::vector<Material> m = test::cohesive_materials(variant);
   m[0].hertz.friction = 0.2;
+  m[0].hertz.cohesion_range = range;
   m[1].hertz = m[0].hertz;
   m[1].hertz.youngs_modulus = 40e6;
   m[1].hertz.friction = 0.05;
+  m[1].hertz.cohesion_range = 0.25 * range;
   return m;
 }
 
 // A dense random packing of 3,000 spheres (thesis PSD) in a periodic box, random materials, velocities
 // of ~1 m/s and spins of ~1e4 rad/s: contacts load, unload, slide and separate within a few hundred steps,
 // and the list is rebuilt several times.
-std::unique_ptr<Simulation> packed(ContactModelKind model, SlipVariant variant, PairPath path) {
+std::unique_ptr<Simulation> packed(ContactModelKind model, SlipVariant variant, PairPath path,
+                                   double range = 0.0) {
   static Box box;
   static const Particles packing = dense_random_packing(3000, thesis_size_distribution(), 0.6, 7, box);
   SimulationSettings s;
   s.model = model;
   s.dt = 5e-8;
   s.gravity = {0, 0, 0};
-  auto sim = std::make_unique<Simulation>(box, s, materials(variant));
+  auto sim = std::make_unique<Simulation>(box, s, materials(variant, range));
   sim->set_pair_path(path);
   test::add_moving_particles(*sim, packing);
   sim->prepare();
@@ -55,6 +60,7 @@ std::unique_ptr<Simulation> packed(ContactModelKind model, SlipVariant variant, 
 
 struct Branches {
   std::size_t sliding = 0, plastic = 0, cohesive = 0, fresh = 0, separated = 0;
+  std::size_t in_range = 0, beyond_own_range = 0; // listed pairs apart within the list's / beyond their own
 };
 
 // How many listed contacts of `sim` are sliding, beyond the plastic limit (delta_max >= delta*_max), on
@@ -69,6 +75,16 @@ void count_branches(const Simulation& sim, Branches& b) {
       const ContactHistory& h = list.history[e];
       const std::uint32_t j = list.partner[e];
       b.sliding += h.sliding;
+      if (list.reach > 0.0) {
+        const double gap = norm(minimum_image(p.position[i] - p.position[j], sim.box().half_length(),
+                                              sim.box().full_length())) -
+                           (p.radius[i] + p.radius[j]);
+        const double own =
+            HertzModel::mix(mats[p.material[i]].hertz, mats[p.material[j]].hertz, false, 1539.0)
+                .cohesion_range;
+        b.in_range += gap > 0.0 && gap < list.reach ? 1 : 0;
+        b.beyond_own_range += gap > own && gap < list.reach ? 1 : 0;
+      }
       if (sim.settings().model != ContactModelKind::luding) continue;
       const LudingPairParameters pp =
           LudingModel::mix(mats[p.material[i]].luding, mats[p.material[j]].luding, false, 1539.0);
@@ -89,9 +105,9 @@ void count_branches(const Simulation& sim, Branches& b) {
     }
 }
 
-void expect_same_run(ContactModelKind model, SlipVariant variant, PairPath path) {
-  auto scalar = packed(model, variant, PairPath::scalar);
-  auto simd = packed(model, variant, path);
+void expect_same_run(ContactModelKind model, SlipVariant variant, PairPath path, double range = 0.0) {
+  auto scalar = packed(model, variant, PairPath::scalar, range);
+  auto simd = packed(model, variant, path, range);
   ASSERT_EQ(scalar->pair_loop().path, PairPath::scalar);
   ASSERT_EQ(simd->pair_loop().path, path);
   const std::string what = std::string(to_string(model)) + " on " + simd->pair_loop().description();
@@ -135,6 +151,11 @@ void expect_same_run(ContactModelKind model, SlipVariant variant, PairPath path)
     EXPECT_GT(seen.cohesive, 0u) << what;
   }
   EXPECT_GT(seen.fresh, 0u) << what;
+  if (range > 0.0) {
+    EXPECT_EQ(scalar->neighbour_list().reach, range) << what;
+    EXPECT_GT(seen.in_range, 0u) << what << ": pairs apart within the cohesion range";
+    EXPECT_GT(seen.beyond_own_range, 0u) << what << ": lanes beyond their own entry's range";
+  }
 }
 
 std::vector<PairPath> simd_paths() {
@@ -162,6 +183,13 @@ TEST(SimdPairLoop, HertzIsBitwiseTheScalarLoop) {
   if (simd_paths().empty()) GTEST_SKIP() << "this build and CPU have no SIMD pair loop";
   for (PairPath path : simd_paths())
     expect_same_run(ContactModelKind::hertz, SlipVariant::liggghts, path);
+}
+
+// The cohesion range: pairs apart within reach enter the compacted arrays and the kernels' apart branch.
+TEST(SimdPairLoop, HertzCohesionRangeIsBitwiseTheScalarLoop) {
+  if (simd_paths().empty()) GTEST_SKIP() << "this build and CPU have no SIMD pair loop";
+  for (PairPath path : simd_paths())
+    expect_same_run(ContactModelKind::hertz, SlipVariant::liggghts, path, 2e-6);
 }
 
 // The path falls back to what the CPU runs, and DOSATOR_SIMD names a path or is rejected by name.

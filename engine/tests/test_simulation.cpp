@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <numbers>
+#include <utility>
 #include <vector>
 
 using namespace dosator;
@@ -505,4 +507,59 @@ TEST(Determinism, BitwiseIdenticalForOneAndTwoThreads) {
     }
     EXPECT_GT(moved, 2e-6);
   }
+}
+
+// The Hertz cohesion range (hertz.cohesion_range) in the simulation: a pair and a sphere above a plane,
+// apart by half the range, feel F_0 alone (|F_0| = Bo rho g 4/3 pi R_eff^3, Eq. 15 with R_eff = R/2 for the
+// pair, R at the wall) and are not counted as contacts; beyond the range nothing acts; a state saved with
+// a list for no range (a bed settled without it) is rebuilt for the range when restored. F_0 is one product
+// of the constants: 1e-12 relative.
+TEST(CohesionRange, PairsAndWallsAttractApartWithinTheRange) {
+  const double r = 1e-4, range = 1e-6, bond = 400.0, rho = 1539.0;
+  auto weight = [&](double r_eff) {
+    return rho * 9.81 * 4.0 / 3.0 * std::numbers::pi * r_eff * r_eff * r_eff;
+  };
+  auto make = [&](double s_c, double gap) {
+    Material m = hertz_material();
+    m.hertz.bond_number = bond;
+    m.hertz.cohesion_range = s_c;
+    auto sim = std::make_unique<Simulation>(open_box(), serial_settings(ContactModelKind::hertz),
+                                            std::vector<Material>{m});
+    sim->particles().add({0.0, 0.0, 0.0}, r, rho, 0); // the pair, along x
+    sim->particles().add({2.0 * r + gap, 0.0, 0.0}, r, rho, 0);
+    sim->particles().add({0.0, 0.0, -4.0 * r + gap}, r, rho, 0); // above the plane z = -5 R
+    sim->add_wall(std::make_unique<PlaneWall>(Vec3{0.0, 0.0, -5.0 * r}, Vec3{0.0, 0.0, 1.0}));
+    sim->prepare();
+    return sim;
+  };
+  auto forces = [](const Simulation& s) {
+    std::array<Vec3, 3> f{};
+    const std::vector<std::size_t> at = index_by_id(s.particles());
+    for (std::size_t k = 0; k < 3; ++k)
+      f[k] = s.particles().force[at[k]];
+    return f;
+  };
+  {
+    const auto sim = make(range, 0.5 * range);
+    const std::array<Vec3, 3> f = forces(*sim);
+    EXPECT_NEAR(f[0].x, bond * weight(0.5 * r), 1e-12 * bond * weight(0.5 * r))
+        << "pulled towards the partner";
+    EXPECT_EQ(f[1].x, -f[0].x);
+    EXPECT_NEAR(f[2].z, -bond * weight(r), 1e-12 * bond * weight(r))
+        << "pulled towards the plane (wall R_eff = R)";
+    EXPECT_EQ(sim->contact_count(), 0u) << "apart: not contacts";
+    EXPECT_EQ(sim->neighbour_list().reach, range);
+  }
+  for (const auto& [s_c, gap] : {std::pair{range, 1.5 * range}, std::pair{0.0, 0.5 * range}}) {
+    const std::array<Vec3, 3> f = forces(*make(s_c, gap));
+    EXPECT_EQ(f[0].x, 0.0) << "beyond the range, or no range";
+    EXPECT_EQ(f[2].z, 0.0);
+  }
+  // A state whose list was built for no range, restored into a run with one: rebuilt, the attraction found.
+  const auto plain = make(0.0, 0.5 * range);
+  const auto ranged = make(range, 0.5 * range);
+  ranged->restore(plain->state());
+  EXPECT_EQ(ranged->neighbour_list().reach, range);
+  ranged->reevaluate_forces();
+  EXPECT_NEAR(forces(*ranged)[0].x, bond * weight(0.5 * r), 1e-12 * bond * weight(0.5 * r));
 }

@@ -87,6 +87,11 @@ double force_max(const Run& r) {
   return parabola_peak(r.rows, &ContactTraceRow::f_n, std::max(k.first, 0L), k.last < 0 ? 0 : k.last).second;
 }
 double restitution(const Run& r) { return v_n(r.c, after(r)) / -v_n(r.c, r.rows.front()); }
+// The relative normal speed at the end of the run over that at its start (both in free flight when the
+// run ends beyond a cohesion range).
+double exit_speed_ratio(const Run& r) {
+  return v_n(r.c, r.rows.back()) / -v_n(r.c, r.rows.front());
+}
 
 // ---- force jumps at contact start/end (velocity Verlet = leapfrog v_{n+1/2} = v_{n-1/2} + dt F(x_n)/m)
 // A force that jumps by F_J when the contact opens or closes at t* inside a step is integrated as if it
@@ -459,6 +464,43 @@ void normal_cases(std::vector<Case>& out) {
       k.quantities.push_back(q(
           "restitution (F_0 crossing phases removed)", restitution_f0_phase_corrected,
           [](auto&, auto&) { return 1.0; }, reversible, "e = 1 (Hertz spring + constant F_0: conservative)"));
+      k.quantities.push_back(tr("f_n", &ContactTraceRow::f_n, &a::Sample::f_n, event));
+      out.push_back(std::move(k));
+    }
+    // ---- (4b) cohesion range (hertz.cohesion_range, a project option): F_0 from delta_n = -s_c on
+    {
+      ContactCase c = hertz_base(pp.p, pp.fixed);
+      c.hertz.bond_number = 400;
+      c.hertz.cohesion_range = 1e-6; // 1 % of R: the approach speed grows from 0.1 to 0.134 m/s (wall)
+      c.gap = 1.5 * c.hertz.cohesion_range;
+      const double tc = hertz_cf(c).contact_time;
+      // free flight and the range, both ways (the range shortens them), then the contact
+      const double duration = 2.0 * c.gap / std::fabs(c.vz) + 1.5 * tc;
+      Case k{"hertz_cohesion_range_" + partner_tag(c),
+             "normal",
+             "Hertz impact with cohesion Bo = 400 acting from a separation s_c = 1 um, " + partner_name(c),
+             with_dt(c, tc, 25, duration, 1),
+             {},
+             "normal"};
+      // F_0 switches on and off at delta_n = -s_c inside a step (O(dt) event errors); at delta_n = 0 the
+      // force is continuous (F_0 on both sides). delta_max: the work-energy balance from the range's edge.
+      k.quantities.push_back(q(
+          "delta_max", delta_max,
+          [](const ContactCase& x, const a::Trace&) {
+            return a::hertz_range_impact_overlap(
+                a::effective_youngs(x.hertz), r_eff(x), inertial_mass(x), std::fabs(x.vz),
+                a::hertz_cohesion_force(x.hertz.bond_number, x.density, r_eff(x)), x.hertz.cohesion_range);
+          },
+          event, "closed form (energy balance from -s_c, GSL Brent)"));
+      k.quantities.push_back(q("contact time", contact_time, ref_tc, event, "CVODE"));
+      // Spring + constant F_0 over [-s_c, delta]: conservative, so the pair leaves the range as fast as it
+      // came; each crossing of -s_c moves the speed by at most |F_0|/m dt (the bound of hertz_cohesion_*).
+      k.quantities.push_back(q(
+          "exit speed / approach speed", exit_speed_ratio, [](auto&, auto&) { return 1.0; }, event,
+          "1 (Hertz spring + constant F_0 over the range: conservative)"));
+      k.quantities.back().step_bound = [](const ContactCase& x) {
+        return hertz_f0_over_m(x) * x.dt / std::fabs(x.vz);
+      };
       k.quantities.push_back(tr("f_n", &ContactTraceRow::f_n, &a::Sample::f_n, event));
       out.push_back(std::move(k));
     }

@@ -21,6 +21,7 @@ HertzPairParameters mix_hertz(const HertzParameters& a, const HertzParameters& b
   p.normal_damping_factor = -2.0 * std::sqrt(5.0 / 6.0) * restitution_beta(e) * std::sqrt(2.0 * p.youngs_eff);
   p.tangential_damping_ratio = std::sqrt(4.0 * p.shear_eff / p.youngs_eff);
   p.cohesion_coefficient = bond * density * bond_reference_gravity * (4.0 / 3.0) * std::numbers::pi;
+  p.cohesion_range = partner_is_wall ? b.cohesion_range : 0.5 * (a.cohesion_range + b.cohesion_range);
   return p;
 }
 

@@ -94,9 +94,9 @@ void prefix_sum(std::vector<std::uint32_t>& c) {
   }
 }
 
-// The list's cells, no smaller than the cutoff 2 R_max + skin, so that every pair within reach lies in the
-// same or adjacent cells. Periodic axes span the box and need >= 3 cells (the stencil then never visits a
-// cell twice); open axes span the particles' bounds.
+// The list's cells, no smaller than the cutoff 2 R_max + reach + skin, so that every pair within reach lies
+// in the same or adjacent cells. Periodic axes span the box and need >= 3 cells (the stencil then never
+// visits a cell twice); open axes span the particles' bounds.
 CellGrid list_grid(const Particles& p, const Box& box, double cutoff) {
   CellGrid g;
   for (int a = 0; a < 3; ++a) {
@@ -106,7 +106,8 @@ CellGrid list_grid(const Particles& p, const Box& box, double cutoff) {
         std::ostringstream msg;
         msg << "box: periodic axis "
             << "xyz"[a] << " has length " << box.length(a) << " m, shorter than 3 cutoffs (" << 3 * cutoff
-            << " m = 3 x (largest diameter + skin)); enlarge the box or make the axis non-periodic";
+            << " m = 3 x (largest diameter + cohesion range + skin)); enlarge the box or make the axis "
+               "non-periodic";
         throw InputError(msg.str());
       }
       continue;
@@ -152,7 +153,7 @@ struct HalfListSearch {
   const std::vector<std::uint32_t>& cell_start;
   bool by_slab; // more than one slab: only the x-forward half of the stencil
   Vec3 half, full;
-  double skin;
+  double margin; // listed: |d| < R_i + R_j + margin
 
   template <class Emit>
   void partners(std::uint32_t i, Emit&& emit) const {
@@ -167,7 +168,7 @@ struct HalfListSearch {
       }
       for (std::uint32_t j = first; j < cell_start[cell + 1]; ++j) {
         const Vec3 d = minimum_image(xi - p.position[j], half, full);
-        const double reach = p.radius[i] + p.radius[j] + skin;
+        const double reach = p.radius[i] + p.radius[j] + margin;
         if (dot(d, d) < reach * reach) emit(j);
       }
     };
@@ -244,10 +245,12 @@ void carry_history(const NeighbourList& previous, const std::vector<std::uint32_
 }
 
 void rebuild_neighbour_list(Particles& p, const Box& box, double skin, NeighbourList& list,
-                            std::vector<std::uint32_t>& new_to_old) {
+                            std::vector<std::uint32_t>& new_to_old, double reach) {
   const std::size_t n = p.size();
   NeighbourList next;
   next.skin = skin;
+  next.reach = reach;
+  const double margin = skin + reach; // beyond R_i + R_j (reach 0: the skin, bit for bit)
   next.builds = list.builds + 1;
   if (n == 0) { // nothing to sort: one empty slab
     next.row_start = {0};
@@ -256,7 +259,7 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
     list = std::move(next);
     return;
   }
-  const CellGrid grid = list_grid(p, box, 2.0 * largest(p.radius) + skin);
+  const CellGrid grid = list_grid(p, box, 2.0 * largest(p.radius) + margin);
   // Only the pairs with a history are carried over: the old list is freed before the new one is built.
   NeighbourList previous;
   if (list.row_start.size() == n + 1) previous = pairs_with_history(list);
@@ -267,7 +270,8 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
   p.permute(bins.order);
   const int slabs = slab_count(grid);
   next.slab_start = slab_ranges(grid, slabs, bins.cell_start);
-  build_half_list({p, grid, bins.cell_start, slabs > 1, box.half_length(), box.full_length(), skin}, n, next);
+  build_half_list({p, grid, bins.cell_start, slabs > 1, box.half_length(), box.full_length(), margin}, n,
+                  next);
   if (previous.row_start.size() == n + 1) carry_history(previous, bins.order, next);
   previous = NeighbourList{};
   copy_positions(p.position, next.position_at_build);

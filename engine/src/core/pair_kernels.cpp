@@ -128,9 +128,9 @@ PairContacts PairScratch::reserve(std::size_t n) {
     if (v->size() < room) v->resize(room);
   for (auto* v : {&dx, &dy, &dz, &fx, &fy, &fz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz})
     if (v->size() < room) v->resize(room);
-  return {0,          first.data(), second.data(), entry.data(), pair.data(), dx.data(),
-          dy.data(),  dz.data(),    fx.data(),     fy.data(),    fz.data(),   tix.data(),
-          tiy.data(), tiz.data(),   tjx.data(),    tjy.data(),   tjz.data()};
+  return {0,          0,          first.data(), second.data(), entry.data(), pair.data(),
+          dx.data(),  dy.data(),  dz.data(),    fx.data(),     fy.data(),    fz.data(),
+          tix.data(), tiy.data(), tiz.data(),   tjx.data(),    tjy.data(),   tjz.data()};
 }
 
 } // namespace dosator

@@ -83,6 +83,14 @@ void Simulation::mix_pair_tables() {
         table.particles[a * m + b] = Model::mix(pa, pb, false, rho);
         table.walls[a * m + b] = Model::mix(pa, pb, true, materials_[a].density);
       }
+    // How far apart a pair still interacts (law_traits.hpp): the pair loop's and the list's reach is the
+    // largest of the particle table; a wall contact uses its own entry's.
+    pair_range_ = 0.0;
+    for (const auto& entry : table.particles)
+      pair_range_ = std::max(pair_range_, interaction_range(entry));
+    wall_range_.assign(m * m, 0.0);
+    for (std::size_t k = 0; k < m * m; ++k)
+      wall_range_[k] = interaction_range(table.walls[k]);
   });
 }
 
@@ -119,7 +127,7 @@ void Simulation::prepare() {
 }
 
 void Simulation::rebuild() {
-  rebuild_neighbour_list(particles_, box_, settings_.skin, list_, new_to_old_);
+  rebuild_neighbour_list(particles_, box_, settings_.skin, list_, new_to_old_, pair_range_);
   pair_gather_.current = false;
   for (auto& h : wall_history_)
     h.gather(new_to_old_);
@@ -255,6 +263,7 @@ struct FusedRows {
   std::size_t materials;
   Vec3 half, full;
   double dt;
+  double range; // Simulation::pair_range_: pairs apart by up to it are evaluated too
 
   template <class Emit, class Apart>
   std::size_t row(std::uint32_t i, Vec3& fi, Vec3& ti, Emit&& emit, Apart&& apart) const {
@@ -269,12 +278,13 @@ struct FusedRows {
       const double sum_r = ri + rj;
       const double dist2 = dot(d, d);
       ContactHistory& h = list.history[e];
-      if (dist2 >= sum_r * sum_r) {
+      const double reach = sum_r + range; // range 0: sum_r, bit for bit
+      if (dist2 >= reach * reach) {
         h = ContactHistory{}; // the pair separated: history is dropped
         apart(e);
         continue;
       }
-      ++touching;
+      touching += range > 0.0 ? static_cast<std::size_t>(!(dist2 >= sum_r * sum_r)) : 1; // touching alone
       const PairKinematics k = pair_kinematics(d, std::sqrt(dist2), ri, rj, mi, p.mass[j], vi, wi,
                                                p.velocity[j], p.angular_velocity[j]);
       const ContactForce c = Law::evaluate(k, table[row_material + p.material[j]], h, dt);
@@ -306,7 +316,8 @@ void for_each_chunk(const std::vector<std::uint32_t>& row_start, std::uint32_t f
 template <class Law>
 void Simulation::pair_forces_fused(const std::vector<typename Law::Parameters>& table, double dt) {
   Particles& p = particles_;
-  const FusedRows<Law> rows{p, list_, table, materials_.size(), box_.half_length(), box_.full_length(), dt};
+  const FusedRows<Law> rows{p,  list_,      table, materials_.size(), box_.half_length(), box_.full_length(),
+                            dt, pair_range_};
   const NeighbourList& list = list_;
   // Even slabs, then odd slabs: a slab's rows touch only its own and the next slab's particles, so slabs
   // of one parity never write the same particle, and each particle's sum order is fixed by the list alone
@@ -339,7 +350,8 @@ void Simulation::pair_forces_fused(const std::vector<typename Law::Parameters>& 
 template <class Law>
 void Simulation::pair_forces_fused_gather(const std::vector<typename Law::Parameters>& table, double dt) {
   Particles& p = particles_;
-  const FusedRows<Law> rows{p, list_, table, materials_.size(), box_.half_length(), box_.full_length(), dt};
+  const FusedRows<Law> rows{p,  list_,      table, materials_.size(), box_.half_length(), box_.full_length(),
+                            dt, pair_range_};
   PairGather& gather = pair_gather_;
   const std::size_t blocks = gather.block_count();
   std::size_t touching = 0;
@@ -380,10 +392,10 @@ void Simulation::pair_forces(const void* table, PairEvaluator evaluate, double d
     std::size_t count = 0;
     for_each_chunk(list_.row_start, list_.slab_start[s], list_.slab_start[s + 1],
                    [&](std::uint32_t begin, std::uint32_t end) {
-                     const PairContacts contacts = compact_touching(begin, end, half, full, scratch);
+                     const PairContacts contacts = compact(begin, end, half, full, scratch);
                      evaluate(contacts, view, list_.history.data(), table, dt);
                      accumulate_rows(begin, end, scratch);
-                     count += contacts.count;
+                     count += contacts.touching;
                    });
     return count;
   });
@@ -407,10 +419,10 @@ void Simulation::pair_forces_gather(const void* table, PairEvaluator evaluate, d
     block.count = 0;
     for_each_chunk(list_.row_start, pair_gather_.block_start[b], pair_gather_.block_start[b + 1],
                    [&](std::uint32_t begin, std::uint32_t end) {
-                     const PairContacts contacts = compact_touching(begin, end, half, full, scratch);
+                     const PairContacts contacts = compact(begin, end, half, full, scratch);
                      evaluate(contacts, view, list_.history.data(), table, dt);
                      store_gather_rows(begin, end, scratch, contacts, block);
-                     touching += contacts.count;
+                     touching += contacts.touching;
                    });
   }
   contact_count_ = touching;
@@ -445,7 +457,10 @@ void Simulation::store_gather_rows(std::uint32_t begin, std::uint32_t end, const
 
 // The touching entries of rows begin .. end in list order, branch-free: every entry is written at the
 // next position and kept by advancing the count; separated entries are collected and their history
-// dropped afterwards. The padding repeats the last contact (pair_kernels.hpp).
+// dropped afterwards. The padding repeats the last contact (pair_kernels.hpp). Ranged: the entries within
+// pair_range_ of touching are kept too, and the result's `touching` counts the touching ones alone
+// (otherwise it is the count kept).
+template <bool Ranged>
 PairContacts Simulation::compact_touching(std::uint32_t begin, std::uint32_t end, const Vec3& half,
                                           const Vec3& full, PairScratch& scratch) {
   const Particles& p = particles_;
@@ -457,6 +472,8 @@ PairContacts Simulation::compact_touching(std::uint32_t begin, std::uint32_t end
   const std::uint32_t first_entry = list.row_start[begin];
   constexpr std::uint32_t prefetch_ahead = 16;
   const auto last = static_cast<std::uint32_t>(list.partner.size() - 1);
+  const double range = pair_range_;
+  std::size_t touching = 0;
   for (std::uint32_t i = begin; i < end; ++i) {
     const Vec3 xi = p.position[i];
     const double ri = p.radius[i];
@@ -477,7 +494,12 @@ PairContacts Simulation::compact_touching(std::uint32_t begin, std::uint32_t end
       const Vec3 d = minimum_image(xi - p.position[j], half, full);
       const double sum_r = ri + p.radius[j];
       const double dist2 = dot(d, d);
-      const bool touches = !(dist2 >= sum_r * sum_r); // the fused loop's test, NaN included
+      bool touches = !(dist2 >= sum_r * sum_r); // the fused loop's test, NaN included
+      if constexpr (Ranged) {
+        touching += static_cast<std::size_t>(touches);
+        const double reach = sum_r + range;
+        touches = !(dist2 >= reach * reach);
+      }
       scratch.first[n] = i;
       scratch.second[n] = j;
       scratch.entry[n] = e;
@@ -495,8 +517,15 @@ PairContacts Simulation::compact_touching(std::uint32_t begin, std::uint32_t end
     list.history[scratch.separated[a]] = ContactHistory{}; // the pair separated: history is dropped
   pad_contacts(scratch, n);
   c.count = n;
+  c.touching = Ranged ? touching : n;
   if (m == 1) c.pair = nullptr; // every contact uses the pair table's one entry
   return c;
+}
+
+PairContacts Simulation::compact(std::uint32_t begin, std::uint32_t end, const Vec3& half, const Vec3& full,
+                                 PairScratch& scratch) {
+  return pair_range_ > 0.0 ? compact_touching<true>(begin, end, half, full, scratch)
+                           : compact_touching<false>(begin, end, half, full, scratch);
 }
 
 void Simulation::pad_contacts(PairScratch& scratch, std::size_t n) {
@@ -529,68 +558,93 @@ void Simulation::accumulate_rows(std::uint32_t begin, std::uint32_t end, const P
 
 template <class Law>
 void Simulation::wall_forces(const std::vector<typename Law::Parameters>& table, double dt) {
-  Particles& p = particles_;
-  const std::size_t n = p.size();
   const std::size_t m = materials_.size();
-  // Wall totals are summed over fixed blocks of particles, then the blocks in order, so the sum does not
-  // depend on the thread count.
-  constexpr std::size_t block = WallHistories::block;
-  const std::size_t blocks = (n + block - 1) / block;
+  const std::size_t blocks = (particles_.size() + WallHistories::block - 1) / WallHistories::block;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
-    const Wall& wall = *walls_[w];
-    const std::size_t slots = static_cast<std::size_t>(wall.max_contacts());
-    const std::size_t base = wall_slot_base_[w];
-    WallHistories& histories = wall_history_[w]; // its pools are the blocks below
-    static_assert(block == WallHistories::block);
-    std::vector<Vec3>& block_force = block_force_;
-    block_force.assign(blocks * slots, Vec3{});
-    std::size_t touching = 0;
-#pragma omp parallel for schedule(static) reduction(+ : touching)
-    for (std::size_t b = 0; b < blocks; ++b) {
-      for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
-        std::uint8_t& mask = wall_touching_[w][i];
-        if (!wall.may_touch(p.position[i], p.radius[i])) {
-          if (mask != 0) histories.remove(i); // far: history is dropped
-          mask = 0;
-          continue;
-        }
-        // The particle's entry (mask != 0), added at its first contact, freed when it touches no slot.
-        ContactHistory* entry = mask != 0 ? histories.find(i) : nullptr;
-        for (std::size_t s = 0; s < slots; ++s) {
-          const auto bit = static_cast<std::uint8_t>(1u << s);
-          WallContact wc;
-          if (!wall.contact(static_cast<int>(s), p.position[i], p.radius[i], wc)) {
-            if (mask & bit) entry[s] = ContactHistory{}; // separated: history is dropped
-            mask = static_cast<std::uint8_t>(mask & ~bit);
-            continue;
-          }
-          if (entry == nullptr) entry = histories.find_or_add(i);
-          ContactHistory& h = entry[s];
-          mask |= bit;
-          ++touching;
-          PairKinematics k;
-          k.normal = wc.normal;
-          k.overlap = wc.overlap;
-          k.effective_radius = p.radius[i]; // R_wall = infinity (Eq. 7)
-          k.effective_mass = p.mass[i];     // m_wall = infinity (Eq. 8)
-          k.relative_velocity = contact_relative_velocity(p.velocity[i], p.angular_velocity[i], p.radius[i],
-                                                          wc.surface_velocity, Vec3{}, 0.0, wc.normal);
-          const ContactForce c = Law::evaluate(k, table[p.material[i] * m + wall.material], h, dt);
-          p.force[i] += c.force;
-          p.torque[i] -= p.radius[i] * cross(wc.normal, c.tangential);
-          block_force[b * slots + s] -= c.force;
-        }
-        if (mask == 0 && entry != nullptr) histories.remove(i);
-      }
-    }
+    const std::size_t slots = static_cast<std::size_t>(walls_[w]->max_contacts());
+    block_force_.assign(blocks * slots, Vec3{});
+    bool ranged = false; // a cohesion range in this wall's pair table entries
+    for (std::size_t a = 0; a < m; ++a)
+      ranged = ranged || wall_range_[a * m + walls_[w]->material] > 0.0;
+    contact_count_ +=
+        ranged ? wall_block_forces<Law, true>(w, table, dt) : wall_block_forces<Law, false>(w, table, dt);
+    // Wall totals are summed over fixed blocks of particles, then the blocks in order, so the sum does not
+    // depend on the thread count.
     for (std::size_t s = 0; s < slots; ++s) {
       Vec3 sum{};
       for (std::size_t b = 0; b < blocks; ++b)
-        sum += block_force[b * slots + s];
-      slot_force_[base + s] = sum;
+        sum += block_force_[b * slots + s];
+      slot_force_[wall_slot_base_[w] + s] = sum;
     }
-    contact_count_ += touching;
   }
+}
+
+// Wall w's contacts with every particle, per block of particles (the blocks of the wall's history pools):
+// forces and torques onto the particles, the slots' forces into block_force_. Returns the touching count.
+// Ranged (a cohesion range s_c in the wall's entries): the wall is asked for a sphere larger by s_c (overlap
+// = R + s_c - distance for every wall shape) and the overlap is corrected back; without, the radius as is.
+template <class Law, bool Ranged>
+std::size_t Simulation::wall_block_forces(std::size_t w, const std::vector<typename Law::Parameters>& table,
+                                          double dt) {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  const std::size_t m = materials_.size();
+  constexpr std::size_t block = WallHistories::block;
+  const std::size_t blocks = (n + block - 1) / block;
+  const Wall& wall = *walls_[w];
+  const std::size_t slots = static_cast<std::size_t>(wall.max_contacts());
+  WallHistories& histories = wall_history_[w]; // its pools are the blocks below
+  std::vector<Vec3>& block_force = block_force_;
+  std::size_t touching = 0;
+#pragma omp parallel for schedule(static) reduction(+ : touching)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
+      std::uint8_t& mask = wall_touching_[w][i];
+      double range = 0.0, reach = p.radius[i];
+      if constexpr (Ranged) {
+        range = wall_range_[p.material[i] * m + wall.material];
+        reach += range;
+      }
+      if (!wall.may_touch(p.position[i], reach)) {
+        if (mask != 0) histories.remove(i); // far: history is dropped
+        mask = 0;
+        continue;
+      }
+      // The particle's entry (mask != 0), added at its first contact, freed when it touches no slot.
+      ContactHistory* entry = mask != 0 ? histories.find(i) : nullptr;
+      for (std::size_t s = 0; s < slots; ++s) {
+        const auto bit = static_cast<std::uint8_t>(1u << s);
+        WallContact wc;
+        if (!wall.contact(static_cast<int>(s), p.position[i], reach, wc)) {
+          if (mask & bit) entry[s] = ContactHistory{}; // separated: history is dropped
+          mask = static_cast<std::uint8_t>(mask & ~bit);
+          continue;
+        }
+        if (entry == nullptr) entry = histories.find_or_add(i);
+        ContactHistory& h = entry[s];
+        mask |= bit;
+        PairKinematics k;
+        k.normal = wc.normal;
+        k.overlap = wc.overlap;
+        if constexpr (Ranged) {
+          k.overlap -= range;
+          touching += static_cast<std::size_t>(k.overlap > 0.0); // touching alone, not apart within s_c
+        } else {
+          ++touching;
+        }
+        k.effective_radius = p.radius[i]; // R_wall = infinity (Eq. 7)
+        k.effective_mass = p.mass[i];     // m_wall = infinity (Eq. 8)
+        k.relative_velocity = contact_relative_velocity(p.velocity[i], p.angular_velocity[i], p.radius[i],
+                                                        wc.surface_velocity, Vec3{}, 0.0, wc.normal);
+        const ContactForce c = Law::evaluate(k, table[p.material[i] * m + wall.material], h, dt);
+        p.force[i] += c.force;
+        p.torque[i] -= p.radius[i] * cross(wc.normal, c.tangential);
+        block_force[b * slots + s] -= c.force;
+      }
+      if (mask == 0 && entry != nullptr) histories.remove(i);
+    }
+  }
+  return touching;
 }
 
 Vec3 Simulation::wall_force(std::size_t w) const {
@@ -633,6 +687,9 @@ void Simulation::restore(State s) {
   steps_ = s.steps;
   for (auto& w : walls_)
     w->move_to(time_);
+  // A list saved for another reach (e.g. a bed settled without the cohesion range a dosing run adds) may
+  // miss pairs within this run's: rebuilt, its histories carried. The saved forces stay (see below).
+  if (list_.reach != pair_range_ && list_.row_start.size() == particles_.size() + 1) rebuild();
   // The saved forces are those of the last step; recomputing them would advance the tangential springs
   // a second time, so they are kept as saved.
 }

@@ -92,6 +92,8 @@ template <class L>
 void write_neighbour_list(const h5::File& f, L& l) {
   h5::Group g = f.create_group("neighbour_list");
   g.set_double_attribute("skin", l.skin);
+  // Written only for a list with a cohesion range, so that files of the contact-only laws keep their bytes.
+  if (l.reach > 0.0) g.set_double_attribute("reach", l.reach);
   g.set_int64_attribute("builds", static_cast<std::int64_t>(l.builds));
   g.write("row_start", l.row_start);
   release(l.row_start);
@@ -233,6 +235,7 @@ NeighbourList read_neighbour_list(const h5::File& f) {
   h5::Group g = f.open_group("neighbour_list");
   NeighbourList l;
   l.skin = g.double_attribute("skin");
+  l.reach = g.has_attribute("reach") ? g.double_attribute("reach") : 0.0;
   l.builds = static_cast<long>(g.int64_attribute("builds"));
   l.row_start = g.open_dataset("row_start").read_uint32();
   l.partner = g.open_dataset("partner").read_uint32();

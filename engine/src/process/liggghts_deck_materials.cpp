@@ -120,6 +120,15 @@ void hertz_cohesion(const MaterialSet& m, const std::array<const HertzParameters
     out.notes.push_back("Hertz cohesion dropped (--hertz-cohesion none): " + key + " is not in the deck");
     return;
   }
+  // SJKR acts in contact only: a cohesion range (F0 while apart, hertz.hpp) would be dropped silently.
+  for (std::size_t k = 0; k < t.size(); ++k)
+    if (t[k]->cohesion_range > 0) {
+      const std::to_chars_result r = std::to_chars(text, text + sizeof text, t[k]->cohesion_range);
+      throw InputError(
+          m.source + ": " + table_prefix[k] + "hertz.cohesion_range = " + std::string(text, r.ptr) +
+          ": LIGGGHTS' SJKR cohesion acts in contact only, the cohesion range has no counterpart; "
+          "--hertz-cohesion none (no cohesion) or a range of 0 exports");
+    }
   LiggghtsProperty k{"cohesionEnergyDensity", "peratomtypepair", std::vector<double>(9, 0.0)};
   for (int wall = 1; wall <= types; ++wall) {
     const bool is_wall = wall != liggghts_particle_type;

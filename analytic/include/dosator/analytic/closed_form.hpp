@@ -41,6 +41,13 @@ double hertz_contact_time_constant();
 // The same constant by adaptive quadrature (GSL QAGS, algebraic end-point singularity), a cross-check.
 double hertz_contact_time_constant_quadrature();
 
+// Largest overlap of an undamped Hertz impact with a constant cohesion F_0 <= 0 that acts from the
+// separation s_c on (the cohesion range, hertz.hpp): energy balance from the range's edge,
+// 1/2 m v^2 + |F_0| (s_c + delta) = 8/15 Y_eff sqrt(R_eff) delta^(5/2), solved with GSL Brent.
+// `approach_speed` is the speed at which the pair reaches delta_n = -s_c.
+double hertz_range_impact_overlap(double youngs_eff, double r_eff, double mass, double approach_speed,
+                                  double f0, double range);
+
 // ---- equilibrium overlaps under a static load (weight m g), found with GSL Brent root finding ----
 // Hertz: 4/3 Y_eff sqrt(R_eff) delta^1.5 + F_0 = load (F_0 <= 0 is the cohesion of Eq. 15).
 double hertz_equilibrium_overlap(double youngs_eff, double r_eff, double load, double f0 = 0.0);

@@ -12,7 +12,9 @@
 //
 // Continuous-time reading of the discrete laws (documented choices):
 //  * Hertz (Eq. 1, 11-12, NOTES 1-2): tensile force not clamped, contact ends at delta_n = 0; F_0 only
-//    while delta_n > 0. Coulomb: F_C = |k_n delta - gamma_n v_n|; at the limit the spring is held at
+//    while delta_n > 0, or, with a cohesion range s_c > 0, while delta_n >= -s_c (F_0 alone while apart:
+//    a discrete state switched at the roots delta_n = -s_c, events range_start / range_end).
+//    Coulomb: F_C = |k_n delta - gamma_n v_n|; at the limit the spring is held at
 //    mu F_C / k_t ("slip" state) while it would grow beyond it, and sticks again at the root of
 //    sigma v_t - d(mu F_C/k_t)/dt.
 //  * Luding (NOTES 3): the branch (loading k1, un/reloading k2(delta_max), beyond the plastic flow limit
@@ -39,10 +41,12 @@ enum class TangentialState { none, stick, slip };
 enum class EventKind {
   contact_start,
   contact_end,
-  overlap_maximum,  // d(delta_n)/dt = 0 from + to - (a turning point; no state change for Hertz)
-  luding_branch,    // from/to: LudingBranch
-  delta_max_reset,  // leaving the cohesive line (delta_max from the fixed point), always with luding_branch
-  stick_to_slip,    // for the LIGGGHTS Luding variant: the instantaneous spring reset
+  range_start,     // delta_n rises through -s_c (Hertz cohesion range): F_0 switches on while apart
+  range_end,       // delta_n falls through -s_c: F_0 switches off
+  overlap_maximum, // d(delta_n)/dt = 0 from + to - (a turning point; no state change for Hertz)
+  luding_branch,   // from/to: LudingBranch
+  delta_max_reset, // leaving the cohesive line (delta_max from the fixed point), always with luding_branch
+  stick_to_slip,   // for the LIGGGHTS Luding variant: the instantaneous spring reset
   slip_to_stick
 };
 std::string_view to_string(LudingBranch b);

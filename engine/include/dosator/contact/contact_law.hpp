@@ -25,7 +25,20 @@ struct ContactLaw {
     const Vec3Of<T> v_t = k.relative_velocity - v_n * n;
     TangentialInputOf<T> tangential{};
     const T fn = NormalModel::evaluate(k, v_n, p, h, tangential);
-    const Vec3Of<T> ft = coulomb_spring<T>(h, n, v_t, dt, tangential);
+    Vec3Of<T> ft = coulomb_spring<T>(h, n, v_t, dt, tangential);
+    // A pair apart (delta_n < 0) reaches a law only within a cohesion range (HertzParameters::
+    // cohesion_range): the surfaces do not touch, so there is no tangential force and the spring starts
+    // afresh at the next contact, as for a pair that leaves the list's reach.
+    // Only a law with a range pays for the test (a pair table entry's range is the same for every lane).
+    if constexpr (requires { p.cohesion_range; }) {
+      using lane::any, lane::is_set, lane::select, lane::to_flag;
+      const MaskOf<T> apart = k.overlap < 0.0;
+      if (p.cohesion_range > 0.0 && any(apart)) {
+        ft = select(apart, Vec3Of<T>{}, ft);
+        h.spring = select(apart, Vec3Of<T>{}, h.spring);
+        h.sliding = to_flag(is_set(h.sliding) & !apart);
+      }
+    }
     return {fn * n + ft, ft, fn};
   }
 };

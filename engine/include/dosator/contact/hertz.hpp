@@ -25,6 +25,9 @@ struct HertzParameters {
   double friction = 0.5;        // mu [-], Coulomb coefficient (static = dynamic)
   // Bo [-], constant cohesion F0 = -Bo rho g 4/3 pi R_eff^3 (Eq. 15, NOTES item 2)
   double bond_number = 400.0;
+  // s_c [m]: F0 also acts on a pair apart by up to s_c (delta_n >= -s_c); 0 = Eq. 15 as printed, F0 in
+  // contact only. A project option, not the thesis' (calibration README, "A cohesion range").
+  double cohesion_range = 0.0;
 };
 
 // Constants of one material pair, computed once (mixing of Eq. 9-10).
@@ -35,12 +38,13 @@ struct HertzPairParameters {
   double tangential_damping_ratio = 0; // gamma_t / gamma_n = sqrt(S_t / S_n) = sqrt(4 G_eff / Y_eff)
   double friction = 0;
   double cohesion_coefficient = 0; // F_0 = -cohesion_coefficient R_eff^3 [N/m^3] = Bo rho g 4/3 pi (Eq. 15)
+  double cohesion_range = 0;       // s_c [m]: F_0 acts while delta_n >= -s_c (0: in contact only)
   friend bool operator==(const HertzPairParameters&, const HertzPairParameters&) = default;
 };
 
-// Mixed constants. Y_eff and G_eff combine both materials (Eq. 9-10). The scalar coefficients (e, mu, Bo)
-// are taken from `partner` when `partner_is_wall` (the wall carries its own table), else averaged so that
-// the pair is symmetric. `density` is the particle density entering the cohesion of Eq. 15.
+// Mixed constants. Y_eff and G_eff combine both materials (Eq. 9-10). The scalar coefficients (e, mu, Bo,
+// s_c) are taken from `partner` when `partner_is_wall` (the wall carries its own table), else averaged so
+// that the pair is symmetric. `density` is the particle density entering the cohesion of Eq. 15.
 HertzPairParameters mix_hertz(const HertzParameters& a, const HertzParameters& b, bool partner_is_wall,
                               double density);
 
@@ -57,13 +61,21 @@ struct HertzNormal {
   template <class T>
   DOSATOR_KERNEL static T evaluate(const PairKinematicsOf<T>& k, T normal_velocity, const Parameters& p,
                                    ContactHistoryOf<T>& /*history*/, TangentialInputOf<T>& tangential) {
-    using lane::abs, lane::sqrt;
-    const T sqrt_rd = sqrt(k.effective_radius * k.overlap);
-    const T spring = (4.0 / 3.0) * p.youngs_eff * sqrt_rd * k.overlap; // k_n delta_n, Eq. 11
+    using lane::abs, lane::max, lane::select, lane::sqrt;
+    // delta_n < 0 reaches the law only within a cohesion range s_c > 0 (the pair loop's reach): there the
+    // spring and its damping are zero (max(delta_n, 0) leaves every touching lane's value as it is). The
+    // branch on s_c is the same for every lane; s_c = 0 runs Eq. 15 as printed, without the selects.
+    const bool ranged = p.cohesion_range > 0.0;
+    const T overlap = ranged ? max(k.overlap, T(0.0)) : k.overlap;
+    const T sqrt_rd = sqrt(k.effective_radius * overlap);
+    const T spring = (4.0 / 3.0) * p.youngs_eff * sqrt_rd * overlap; // k_n delta_n, Eq. 11
     // gamma_n = -2 sqrt(5/6) beta sqrt(S_n m_eff), S_n = 2 Y_eff sqrt(R delta) (NOTES item 1).
     const T gamma_n = p.normal_damping_factor * sqrt(k.effective_mass * sqrt_rd);
     const T r3 = k.effective_radius * k.effective_radius * k.effective_radius;
-    const T f0 = -p.cohesion_coefficient * r3;                 // Eq. 15
+    // Eq. 15, acting while delta_n >= -s_c; a pair of another table entry further apart than its own s_c
+    // (kept by a wider entry's reach) gets none.
+    T f0 = -p.cohesion_coefficient * r3;
+    if (ranged) f0 = select(k.overlap >= -p.cohesion_range, f0, T(0.0));
     const T repulsive = spring - gamma_n * normal_velocity;    // Eq. 1 without F_0
     tangential.stiffness = 8.0 * p.shear_eff * sqrt_rd;        // k_t = S_t, Eq. 12
     tangential.damping = p.tangential_damping_ratio * gamma_n; // NOTES item 1
@@ -96,6 +108,7 @@ struct HertzModel {
       {"restitution", "-", &HertzParameters::restitution, Range::open_closed(0.0, 1.0)},
       {"friction", "-", &HertzParameters::friction, Range::non_negative()},
       {"bond_number", "-", &HertzParameters::bond_number, Range::non_negative()},
+      {"cohesion_range", "m", &HertzParameters::cohesion_range, Range::non_negative()},
   });
   static constexpr std::array<ChoiceParameter<HertzParameters>, 0> choices{};
 

@@ -132,6 +132,17 @@ void validate_parameters(const typename Model::Parameters& p, std::string_view c
   }
 }
 
+// The separation [m] up to which a pair table entry still acts (delta_n >= -range); 0 = in contact only. A
+// law's pair constants declare it as `cohesion_range` (the Hertz option, hertz.hpp); the pair loop's reach,
+// the neighbour list and the wall contacts take it from here.
+template <class PairParameters>
+double interaction_range(const PairParameters& p) {
+  if constexpr (requires { p.cohesion_range; })
+    return p.cohesion_range;
+  else
+    return 0.0;
+}
+
 // What the list of laws requires of a law's traits.
 template <class M>
 concept ContactLawModel = requires(const typename M::Parameters& p, const typename M::Slot& slot,

@@ -24,6 +24,10 @@ struct NeighbourList {
   std::vector<std::uint32_t> slab_start;
   std::vector<Vec3> position_at_build;
   double skin = 0.0;
+  // Listed are the pairs within R_i + R_j + reach + skin: reach is the separation up to which a law still
+  // acts (a cohesion range, law_traits.hpp interaction_range; 0 = in contact only). The skin alone decides
+  // the rebuild, so every pair within R_i + R_j + reach stays listed.
+  double reach = 0.0;
   long builds = 0;
 
   std::size_t slab_count() const { return slab_start.empty() ? 0 : slab_start.size() - 1; }
@@ -44,9 +48,9 @@ double default_skin(const std::vector<double>& radius);
 // Sorts particles spatially (cell order, x slowest) and rebuilds `list` for the sorted order, carrying
 // the history of every pair still listed over from the previous list. `new_to_old` receives the
 // permutation applied to the particles (callers permute per-particle state of their own with it).
-// Throws InputError if a periodic axis is shorter than 3 cutoffs (2 R_max + skin).
+// Throws InputError if a periodic axis is shorter than 3 cutoffs (2 R_max + reach + skin).
 void rebuild_neighbour_list(Particles& particles, const Box& box, double skin, NeighbourList& list,
-                            std::vector<std::uint32_t>& new_to_old);
+                            std::vector<std::uint32_t>& new_to_old, double reach = 0.0);
 
 // Sets the history of every pair of `list` to that of the same pair in `previous` (zero if not listed
 // there), oriented as in `list`. Particle k of `list` is particle previous_index[k] of `previous`.

@@ -25,6 +25,7 @@ namespace dosator {
 inline constexpr std::size_t pair_padding = 8; // the widest lane count
 struct PairContacts {
   std::size_t count = 0;
+  std::size_t touching = 0; // of them, touching (delta_n > 0): less than count within a cohesion range
   const std::uint32_t* first = nullptr;  // particle i (the row)
   const std::uint32_t* second = nullptr; // particle j (the partner)
   const std::uint32_t* entry = nullptr;  // list entry: index of the contact's history
@@ -70,8 +71,9 @@ std::vector<PairPath> available_pair_paths();
 // "avx512". InputError naming the variable and its value otherwise.
 PairPath pair_path_from_environment();
 
-// Per-thread buffers of the three passes, reused from step to step.
-struct PairScratch {
+// Per-thread buffers of the three passes, reused from step to step; one cache line or more each, so that
+// no two threads' buffers share a line.
+struct alignas(64) PairScratch {
   std::vector<std::uint32_t> first, second, entry, pair, row_end, separated;
   std::vector<double> dx, dy, dz, fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz;
   // Room for n contacts and their padding; returns the view of the arrays (count 0).

@@ -76,9 +76,11 @@ public:
 
   double time() const { return time_; }
   long step_count() const { return steps_; }
-  std::size_t contact_count() const { return contact_count_; }           // touching pairs + wall contacts
-  std::size_t pair_contact_count() const { return pair_contact_count_; } // touching pairs alone
-  double kinetic_energy() const;                                         // translational + rotational [J]
+  // Touching (delta_n > 0) pairs + wall contacts, and touching pairs alone; pairs within a cohesion range
+  // but apart are not counted.
+  std::size_t contact_count() const { return contact_count_; }
+  std::size_t pair_contact_count() const { return pair_contact_count_; }
+  double kinetic_energy() const; // translational + rotational [J]
 
   // The pair loop's evaluation path: DOSATOR_SIMD when constructed (pair_path_from_environment), else
   // what set_pair_path chose; every path gives bitwise the same results.
@@ -128,8 +130,12 @@ private:
   // The SIMD path. table: the law's pair table (const Law::Parameters*); evaluate: the law's evaluator
   // (pair_kernels.hpp). The three passes over rows begin .. end:
   void pair_forces(const void* table, PairEvaluator evaluate, double dt);
+  template <bool Ranged>
   PairContacts compact_touching(std::uint32_t begin, std::uint32_t end, const Vec3& half, const Vec3& full,
                                 PairScratch& scratch);
+  // compact_touching for this run's reach (ranged when pair_range_ > 0).
+  PairContacts compact(std::uint32_t begin, std::uint32_t end, const Vec3& half, const Vec3& full,
+                       PairScratch& scratch);
   static void pad_contacts(PairScratch& scratch, std::size_t n);
   void accumulate_rows(std::uint32_t begin, std::uint32_t end, const PairScratch& scratch);
   // The gather schedule's pass A (pair_gather.hpp) on the fused scalar path and on the SIMD path; pass B is
@@ -142,6 +148,8 @@ private:
                          const PairContacts& contacts, GatherBlock& block);
   template <class Law>
   void wall_forces(const std::vector<typename Law::Parameters>& table, double dt);
+  template <class Law, bool Ranged>
+  std::size_t wall_block_forces(std::size_t w, const std::vector<typename Law::Parameters>& table, double dt);
 
   Box box_;
   SimulationSettings settings_;
@@ -167,6 +175,10 @@ private:
     std::vector<typename Model::PairParameters> particles, walls;
   };
   ContactLaws::map<PairTable> pair_tables_; // only the run's law's table is filled (prepare())
+  // Separation up to which pairs interact (law_traits.hpp interaction_range): the largest of the particle
+  // table (the pair loop's and the list's reach), and per wall table entry. 0: in contact only.
+  double pair_range_ = 0.0;
+  std::vector<double> wall_range_;
   void validate_materials() const;
   void mix_pair_tables();
   std::vector<std::uint32_t> new_to_old_;
