@@ -480,3 +480,16 @@ TEST_F(Hdf5Io, WritesAreAtomic) {
   EXPECT_EQ(slurp(path), before);
   EXPECT_TRUE(no_temp_files(dir));
 }
+
+// The neighbour list's reach (a Hertz cohesion range) is stored exactly, and only when it is not 0, so that
+// the files of runs without a range keep their layout; a file without it reads as 0.
+TEST_F(Hdf5Io, ListReachIsStoredOnlyWhenSet) {
+  Simulation::State s = make_simulation().state();
+  write_state(dir / "plain.h5", s);
+  s.list.reach = 2.5e-6;
+  write_state(dir / "ranged.h5", s);
+  EXPECT_EQ(read_state(dir / "plain.h5").list.reach, 0.0);
+  EXPECT_EQ(read_state(dir / "ranged.h5").list.reach, 2.5e-6);
+  EXPECT_FALSE(h5::File::open(dir / "plain.h5").open_group("neighbour_list").has_attribute("reach"));
+  EXPECT_TRUE(h5::File::open(dir / "ranged.h5").open_group("neighbour_list").has_attribute("reach"));
+}
