@@ -7,7 +7,8 @@
 #   (io/hdf5.cpp: no file image in memory): one wall slot at a time, sparse as the simulation holds it
 #   (core/slot_histories.hpp; main 48e1aec made it dense, 40 B per particle), one 512 KiB block of a column,
 #   and HDF5's write caches and chunk buffers; with the trace and the allocator's slack 3.3 MB.
-# Measured 2.8-2.9 MB above the step (main 48e1aec 3.0, on this 240-particle bed the dense slot is 10 kB);
+# Measured 2.8-2.9 MB above the step (main 48e1aec 3.0, on this 240-particle bed the dense slot is 10 kB;
+# single runs 2.6-3.4 MB, hence the minimum of three below: 3.0 MB on 2026-12-24);
 # main 3bd7960, which built each checkpoint in memory and copied its image (a 4 MiB block at least, and the
 # image twice), 6.5 MB. Margin 0.4 MB.
 # A checkpoint that copied the state first would add the state once more (< S here, so only the line is
@@ -26,18 +27,25 @@ SET=(--set output.checkpoint_minutes=1e-3) # a checkpoint at (nearly) every 64th
 [ -e killed.h5.checkpoint.h5 ] || fail "no checkpoint from the killed run"
 checkpoint_bytes=$(stat -c %s killed.h5.checkpoint.h5)
 
-"$DOSATOR" dose run.toml --bed bed.h5 --out run.h5 "${SET[@]}" >dose.log 2>&1 || fail "the dose failed: $(tail -1 dose.log)"
-"$DOSATOR" step bed.h5 --model luding --steps 20 --dt 2.5e-7 --threads 1 >step.log 2>&1 || fail "the step failed"
-
-n=$(sed -n 's/^dose: \([0-9]*\) particles.*/\1/p' dose.log)
-line=$(grep '^peak memory: ' dose.log)
-if [ -z "$n" ] || [ -z "$line" ]; then fail "no particle count or no peak memory line in: $(cat dose.log)"; fi
-[ "$(grep -c '^peak memory: ' dose.log)" -eq 1 ] || fail "more than one peak memory line"
+# Each peak varies from run to run by up to 0.3 MB (threads' stacks, the checkpoints' timing: measured 17.7-18.2
+# MB for the step, 20.5-21.2 MB for the dose, the same for the build before and after a change): the noise only
+# adds, so each side is the smallest of three runs.
 pattern='s/^peak memory: \([0-9.]*\) MB (\([0-9]*\) B per particle)$/'
-mb=$(sed -n "${pattern}\1/p" <<<"$line")
-per=$(sed -n "${pattern}\2/p" <<<"$line")
-step_mb=$(sed -n "${pattern}\1/p" step.log)
-if [ -z "$mb" ] || [ -z "$per" ] || [ -z "$step_mb" ]; then fail "malformed lines '$line' / $(grep peak step.log)"; fi
+mb="" per="" step_mb=""
+for k in 1 2 3; do
+  "$DOSATOR" dose run.toml --bed bed.h5 --out run$k.h5 "${SET[@]}" >dose$k.log 2>&1 || fail "the dose failed: $(tail -1 dose$k.log)"
+  "$DOSATOR" step bed.h5 --model luding --steps 20 --dt 2.5e-7 --threads 1 >step$k.log 2>&1 || fail "the step failed"
+  n=$(sed -n 's/^dose: \([0-9]*\) particles.*/\1/p' dose$k.log)
+  line=$(grep '^peak memory: ' dose$k.log)
+  if [ -z "$n" ] || [ -z "$line" ]; then fail "no particle count or no peak memory line in: $(cat dose$k.log)"; fi
+  [ "$(grep -c '^peak memory: ' dose$k.log)" -eq 1 ] || fail "more than one peak memory line"
+  m=$(sed -n "${pattern}\1/p" <<<"$line")
+  p=$(sed -n "${pattern}\2/p" <<<"$line")
+  s=$(sed -n "${pattern}\1/p" step$k.log)
+  if [ -z "$m" ] || [ -z "$p" ] || [ -z "$s" ]; then fail "malformed lines '$line' / $(grep peak step$k.log)"; fi
+  if [ -z "$mb" ] || awk -v a="$m" -v b="$mb" 'BEGIN { exit !(a < b) }'; then mb=$m per=$p; fi
+  if [ -z "$step_mb" ] || awk -v a="$s" -v b="$step_mb" 'BEGIN { exit !(a < b) }'; then step_mb=$s; fi
+done
 # X is rounded to 0.05 MB and Y to 0.5 B: |X 1e6 - Y N| <= 0.05e6 + 0.5 N; X above the program's code (1 MB).
 awk -v mb="$mb" -v per="$per" -v n="$n" 'BEGIN {
       d = mb * 1e6 - per * n; if (d < 0) d = -d
