@@ -20,8 +20,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 # Thesis Table 3 (Luding) and Table 2 (Hertz), with the settling velocities of the calibration (3.2.3).
 # Hertz bond_number: Table 2's 400 gives this engine a 900 kg/m^3 bed against the thesis' 807.6; 6656.49 is
 # this project's calibration on the bulk density at the thesis' v_set = 0.6 m/s (803.5 kg/m^3, -0.5 %;
-# validation/calibration/README.md, "This project's Table 2"; issue 16), provisional until the dosed masses of
-# runs 1, 8 and 12 have been computed with it.
+# validation/calibration/README.md, "This project's Table 2"; issue 16): kept after the dosed masses
+# of run 8 with four variants of the Hertz cohesion came out alike ("The decision on the Hertz set" there).
 HERTZ_BOND_NUMBER = 6656.49
 LUDING = [("k1", 100.0), ("k2max", 800.0), ("kc", 33.0), ("phi_f", 0.05), ("f0", -1e-5),
           ("restitution", 0.8), ("mu_s", 0.8), ("mu_d", 0.3), ("f_k", 0.8), ("f_gamma", 0.2)]
