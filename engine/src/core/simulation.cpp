@@ -54,6 +54,8 @@ std::size_t Simulation::wall_history_bytes() const {
   std::size_t bytes = 0;
   for (std::size_t w = 0; w < wall_history_.size(); ++w)
     bytes += wall_history_[w].bytes() + (w < wall_touching_.size() ? wall_touching_[w].capacity() : 0);
+  for (const WallCandidates& c : wall_candidates_)
+    bytes += c.bytes();
   return bytes;
 }
 
@@ -137,6 +139,9 @@ void Simulation::rebuild() {
 void Simulation::refresh_wall_masks() {
   const std::size_t n = particles_.size();
   wall_touching_.assign(walls_.size(), std::vector<std::uint8_t>(n, 0));
+  wall_candidates_.resize(walls_.size());
+  for (WallCandidates& c : wall_candidates_)
+    c.current = false; // the particles were reordered or replaced: listed again at the next use
   // Per block of the histories' pools (remove() touches only particle i's block): the same pools for any
   // thread count.
   const std::size_t blocks = (n + WallHistories::block - 1) / WallHistories::block;
@@ -558,16 +563,12 @@ void Simulation::accumulate_rows(std::uint32_t begin, std::uint32_t end, const P
 
 template <class Law>
 void Simulation::wall_forces(const std::vector<typename Law::Parameters>& table, double dt) {
-  const std::size_t m = materials_.size();
   const std::size_t blocks = (particles_.size() + WallHistories::block - 1) / WallHistories::block;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const std::size_t slots = static_cast<std::size_t>(walls_[w]->max_contacts());
     block_force_.assign(blocks * slots, Vec3{});
-    bool ranged = false; // a cohesion range in this wall's pair table entries
-    for (std::size_t a = 0; a < m; ++a)
-      ranged = ranged || wall_range_[a * m + walls_[w]->material] > 0.0;
-    contact_count_ +=
-        ranged ? wall_block_forces<Law, true>(w, table, dt) : wall_block_forces<Law, false>(w, table, dt);
+    contact_count_ += current_wall_candidates(w).ranged ? wall_block_forces<Law, true>(w, table, dt)
+                                                        : wall_block_forces<Law, false>(w, table, dt);
     // Wall totals are summed over fixed blocks of particles, then the blocks in order, so the sum does not
     // depend on the thread count.
     for (std::size_t s = 0; s < slots; ++s) {
@@ -579,10 +580,27 @@ void Simulation::wall_forces(const std::vector<typename Law::Parameters>& table,
   }
 }
 
-// Wall w's contacts with every particle, per block of particles (the blocks of the wall's history pools):
+// Wall w's candidates (core/wall_candidates.hpp), listed again when the list was rebuilt or the wall has
+// moved too far since.
+const WallCandidates& Simulation::current_wall_candidates(std::size_t w) {
+  WallCandidates& c = wall_candidates_[w];
+  const Wall& wall = *walls_[w];
+  if (!c.stale(wall.translation(), particles_.size())) return c;
+  const std::size_t m = materials_.size();
+  std::vector<double> range(m);
+  for (std::size_t a = 0; a < m; ++a)
+    range[a] = wall_range_[a * m + wall.material];
+  list_wall_candidates(wall, particles_, list_.position_at_build, range, wall_touching_[w], list_.skin,
+                       WallHistories::block, c);
+  return c;
+}
+
+// Wall w's contacts with its candidates, per block of particles (the blocks of the wall's history pools):
 // forces and torques onto the particles, the slots' forces into block_force_. Returns the touching count.
-// Ranged (a cohesion range s_c in the wall's entries): the wall is asked for a sphere larger by s_c (overlap
-// = R + s_c - distance for every wall shape) and the overlap is corrected back; without, the radius as is.
+// A particle that is not a candidate cannot touch the wall and holds no history with it
+// (wall_candidates.hpp). Ranged (a cohesion range s_c in the wall's entries): the wall is asked for a sphere
+// larger by s_c (overlap = R + s_c - distance for every wall shape) and the overlap is corrected back;
+// without, the radius as is.
 template <class Law, bool Ranged>
 std::size_t Simulation::wall_block_forces(std::size_t w, const std::vector<typename Law::Parameters>& table,
                                           double dt) {
@@ -596,9 +614,11 @@ std::size_t Simulation::wall_block_forces(std::size_t w, const std::vector<typen
   WallHistories& histories = wall_history_[w]; // its pools are the blocks below
   std::vector<Vec3>& block_force = block_force_;
   std::size_t touching = 0;
+  const WallCandidates& candidates = wall_candidates_[w]; // listed by wall_forces for this step
 #pragma omp parallel for schedule(static) reduction(+ : touching)
   for (std::size_t b = 0; b < blocks; ++b) {
-    for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
+    for (std::uint32_t e = candidates.block_start[b]; e < candidates.block_start[b + 1]; ++e) {
+      const std::uint32_t i = candidates.index[e];
       std::uint8_t& mask = wall_touching_[w][i];
       double range = 0.0, reach = p.radius[i];
       if constexpr (Ranged) {

@@ -5,6 +5,7 @@
 #pragma once
 #include "dosator/contact/hertz.hpp"
 #include "dosator/contact/kinematics.hpp"
+#include "dosator/contact/law_traits.hpp"
 #include "dosator/contact/luding.hpp"
 #include "dosator/contact/tangential.hpp"
 
@@ -26,11 +27,11 @@ struct ContactLaw {
     TangentialInputOf<T> tangential{};
     const T fn = NormalModel::evaluate(k, v_n, p, h, tangential);
     Vec3Of<T> ft = coulomb_spring<T>(h, n, v_t, dt, tangential);
-    // A pair apart (delta_n < 0) reaches a law only within a cohesion range (HertzParameters::
-    // cohesion_range): the surfaces do not touch, so there is no tangential force and the spring starts
+    // A pair apart (delta_n < 0) reaches a law only within a cohesion range (RangedPairParameters,
+    // law_traits.hpp): the surfaces do not touch, so there is no tangential force and the spring starts
     // afresh at the next contact, as for a pair that leaves the list's reach.
     // Only a law with a range pays for the test (a pair table entry's range is the same for every lane).
-    if constexpr (requires { p.cohesion_range; }) {
+    if constexpr (RangedPairParameters<Parameters>) {
       using lane::any, lane::is_set, lane::select, lane::to_flag;
       const MaskOf<T> apart = k.overlap < 0.0;
       if (p.cohesion_range > 0.0 && any(apart)) {

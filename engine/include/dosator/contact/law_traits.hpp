@@ -132,12 +132,19 @@ void validate_parameters(const typename Model::Parameters& p, std::string_view c
   }
 }
 
-// The separation [m] up to which a pair table entry still acts (delta_n >= -range); 0 = in contact only. A
-// law's pair constants declare it as `cohesion_range` (the Hertz option, hertz.hpp); the pair loop's reach,
-// the neighbour list and the wall contacts take it from here.
+// Pair constants of a law that can act on pairs apart: they declare the separation [m] up to which an entry
+// still acts (delta_n >= -cohesion_range; 0 = in contact only), as the Hertz option does (hertz.hpp). The one
+// place that names the member: the kernel's branch for pairs apart (contact_law.hpp), the pair loop's reach,
+// the neighbour list and the wall contacts all go through this concept or interaction_range.
+template <class PairParameters>
+concept RangedPairParameters = requires(const PairParameters& p) {
+  { p.cohesion_range } -> std::convertible_to<double>;
+};
+
+// The separation [m] up to which a pair table entry still acts; 0 for a law without a range.
 template <class PairParameters>
 double interaction_range(const PairParameters& p) {
-  if constexpr (requires { p.cohesion_range; })
+  if constexpr (RangedPairParameters<PairParameters>)
     return p.cohesion_range;
   else
     return 0.0;

@@ -9,6 +9,7 @@
 #include "dosator/core/particles.hpp"
 #include "dosator/core/slab_pipeline.hpp"
 #include "dosator/core/slot_histories.hpp"
+#include "dosator/core/wall_candidates.hpp"
 #include "dosator/core/wall_history.hpp"
 #include "dosator/core/walls.hpp"
 
@@ -62,7 +63,7 @@ public:
   // and one slot's histories of every particle (State::wall_history[slot]; sparse, as the simulation's).
   std::size_t wall_slot_count() const;
   SlotHistories wall_slot_history(std::size_t slot) const;
-  // Bytes of the wall histories and their contact masks (capacities).
+  // Bytes of the wall histories, their contact masks and the walls' candidate lists (capacities).
   std::size_t wall_history_bytes() const;
 
   // Validates materials, builds the neighbour list and evaluates the initial forces. Called by step()
@@ -163,6 +164,10 @@ private:
   // far particles without touching their history; a particle holds a wall_history_ entry while its mask is
   // not zero. Derived from wall_history_ (refresh_wall_masks()).
   std::vector<std::vector<std::uint8_t>> wall_touching_;
+  // [wall] the particles the wall loop visits (core/wall_candidates.hpp); not current after every rebuild
+  // and restore, listed again when stale.
+  std::vector<WallCandidates> wall_candidates_;
+  const WallCandidates& current_wall_candidates(std::size_t w);
   void refresh_wall_masks();
   std::vector<SlotHistories> wall_slot_histories() const; // State::wall_history
   void restore_wall_history(const std::vector<SlotHistories>& slots);

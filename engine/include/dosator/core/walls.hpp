@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace dosator {
@@ -28,6 +29,11 @@ public:
   // Prescribed motion: place the wall where it is at time t (a function of t alone, so that a run resumed
   // from a checkpoint sees exactly the same wall).
   virtual void move_to(double t) = 0;
+  // The wall's place as a translation of a fixed reference shape: between two times the wall moved by the
+  // difference of the two values and in no other way; nullopt for any other motion.
+  // The wall loop lists the particles a translating wall may reach (core/wall_candidates.hpp); a wall
+  // without a translation has every particle tested every step.
+  virtual std::optional<Vec3> translation() const { return std::nullopt; }
 
   std::uint16_t material = 0; // index into the material table; the particles' material by default
   std::string name = "wall";
@@ -38,6 +44,10 @@ class PlaneWall final : public Wall {
 public:
   PlaneWall(const Vec3& point, const Vec3& normal, const Vec3& velocity = {});
   int max_contacts() const override { return 1; }
+  // Exactly contact()'s test, so that a particle is skipped only when contact() would say no.
+  bool may_touch(const Vec3& centre, double radius) const override {
+    return radius - dot(centre - point_, normal_) > 0.0;
+  }
   bool contact(int /*slot*/, const Vec3& centre, double radius, WallContact& out) const override {
     const double distance = dot(centre - point_, normal_);
     const double overlap = radius - distance;
@@ -48,6 +58,7 @@ public:
     return true;
   }
   void move_to(double t) override { point_ = origin_ + t * velocity_; }
+  std::optional<Vec3> translation() const override { return point_ - origin_; }
   const Vec3& point() const { return point_; }
   const Vec3& normal() const { return normal_; }
 

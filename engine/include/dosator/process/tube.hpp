@@ -69,6 +69,8 @@ public:
   bool contact(int slot, const Vec3& centre, double radius, WallContact& out) const override;
   // Lower edge at motion.z(t); surface velocity (0, 0, motion.velocity(t)).
   void move_to(double t) override;
+  // The tube moves along z alone: the tube with its lower edge at z = 0, raised by lower_edge().
+  std::optional<Vec3> translation() const override { return Vec3{0.0, 0.0, zb_}; }
 
   double lower_edge() const { return zb_; }
   double velocity() const { return v_; }
