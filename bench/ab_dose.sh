@@ -12,6 +12,8 @@
 # (47,280 steps of 2e-7 s instead of 472,798: the same dip, ten times as fast). Run it on a quiet machine
 # (check `uptime`); results go to bench/RESULTS.md with command, machine and date.
 set -euo pipefail
+# shellcheck source=bench/ab_common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/ab_common.sh"
 if [[ $# -lt 4 ]]; then
   awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "${BASH_SOURCE[0]}"
   exit 2
@@ -54,15 +56,6 @@ for ((r = 1; r <= rounds; r++)); do
     printf 'round %d: %s %8.2f s  %s particle-steps/s\n' "$r" "${side^^}" "$wall" "$rate"
   done
 done
-median() { sort -g "$1" | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 ma=$(median "$work/a.txt") mb=$(median "$work/b.txt")
 awk -v a="$ma" -v b="$mb" 'BEGIN { printf "median wall: A %.2f s  B %.2f s  speed B/A %.3f\n", a, b, a / b }'
-/usr/bin/python3 - "$work/a1.h5" "$work/b1.h5" <<'PY'
-import sys, h5py, numpy as np
-fa, fb = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
-names = []
-fa.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else None)
-same = sum(1 for n in names if n in fb and np.array_equal(fa[n][()], fb[n][()]))
-print(f"bitwise: {same}/{len(names)} datasets equal")
-sys.exit(0 if same == len(names) else 1)
-PY
+same_datasets "$work/a1.h5" "$work/b1.h5"

@@ -7,6 +7,8 @@
 #
 # Run it on a quiet machine (check `uptime`); results go to bench/RESULTS.md with command, machine and date.
 set -euo pipefail
+# shellcheck source=bench/ab_common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/ab_common.sh"
 if [[ $# -lt 3 ]]; then
   awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "${BASH_SOURCE[0]}"
   exit 2
@@ -37,15 +39,6 @@ for ((r = 1; r <= rounds; r++)); do
   echo "$ra" >>"$work/a.txt"
   echo "$rb" >>"$work/b.txt"
 done
-median() { sort -g "$1" | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 ma=$(median "$work/a.txt") mb=$(median "$work/b.txt")
 awk -v a="$ma" -v b="$mb" 'BEGIN { printf "median particle-steps/s: A %.4g  B %.4g  B/A %.3f\n", a, b, b / a }'
-/usr/bin/python3 - "$work/a.h5" "$work/b.h5" <<'PY'
-import sys, h5py, numpy as np
-fa, fb = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
-names = []
-fa.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else None)
-same = sum(1 for n in names if n in fb and np.array_equal(fa[n][()], fb[n][()]))
-print(f"bitwise: {same}/{len(names)} datasets equal")
-sys.exit(0 if same == len(names) else 1)
-PY
+same_datasets "$work/a.h5" "$work/b.h5"
