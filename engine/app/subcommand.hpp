@@ -27,6 +27,7 @@ Subcommand add_export_liggghts(CLI::App& app);
 Subcommand add_export_liggghts_run(CLI::App& app);
 Subcommand add_import_liggghts_trace(CLI::App& app);
 Subcommand add_step(CLI::App& app);
+Subcommand add_tile_bed(CLI::App& app);
 Subcommand add_validate(CLI::App& app);
 Subcommand add_calibrate(CLI::App& app);
 Subcommand add_study(CLI::App& app);
@@ -49,6 +50,7 @@ inline const std::array subcommands = {
     &add_export_liggghts_run,
     &add_import_liggghts_trace,
     &add_step,
+    &add_tile_bed,
     &add_validate,
     &add_calibrate,
     &add_study,

@@ -48,9 +48,13 @@ expect_refused bed.data "$program" import-liggghts bed.data --out bed.data
 expect_refused trace.h5 "$program" plot trace.h5 --out trace.h5
 expect_refused bed.h5 "$program" step bed.h5 --model luding --steps 1 --out bed.h5
 expect_refused bed.h5 "$program" step bed_link.h5 --model luding --steps 1 --out bed_hard.h5
+expect_refused bed.h5 "$program" tile-bed bed.h5 --copies 2 2 --out bed.h5
+expect_refused bed.h5 "$program" tile-bed bed_link.h5 --copies 2 1 --out bed_hard.h5
 
 # Different files still work (the check is not too eager).
 "$program" export trace.h5 --out copy.csv > out.log 2>&1 || fail "export to another file: $(tail -1 out.log)"
+"$program" tile-bed bed.h5 --copies 2 1 --out tiled.h5 > out.log 2>&1 || fail "tile-bed to another file: $(tail -1 out.log)"
+"$program" step tiled.h5 --model luding --steps 2 > out.log 2>&1 || fail "step on the tiled bed: $(tail -1 out.log)"
 [ -L bed_link.h5 ] || fail "bed_link.h5 is no longer a symlink"
 [ "$failures" -eq 0 ] && echo "output_is_input: all refused, inputs unchanged"
 exit $((failures > 0))
