@@ -49,13 +49,14 @@ SCALES = {
         # The margin from the evidence of validation/sensitivity/README.md ("Box"): at h = 5 mm runs 1 and 8
         # give the same dosed mass (within the bed-to-bed scatter) at 1.0 mm as at 2.75 mm, and 0.5 mm is
         # biased (+5 % final, +10 % bottom); so 1.0 mm there (boxes 4.5 and 6 mm, a third of the particles).
-        # The tall beds (h = 10, 12.5 mm) keep 2.75 mm until a tall-bed run in two boxes shows the same
-        # (issue 17 item 2): more powder is displaced there and it has further to go.
+        # The tall beds (h = 10, 12.5 mm) keep 2.75 mm: run 4 (h = 10 mm) in the 4.5 and 8 mm boxes differs by
+        # 14 % (sensitivity/README.md, "A tall bed"; issue 17 item 2): more powder is displaced there and the
+        # small periodic box pushes it into the chamber. Whether 2.75 mm is enough: a 13.5 mm box (tiled).
         "box_margin_mm": {5.0: 1.0, 10.0: 2.75, 12.5: 2.75}, "length_scale": 1.0, "bed_dt": 1e-7, "dt": 2e-7,
         "output_every": 500, "checkpoint_minutes": 10, "reuse": True,
         "why": "thesis scale: thesis PSD; periodic box per tube and bed height: outer diameter + 2 x 1.0 mm at h = "
                "5 mm (4.5, 6 mm for d = 1.9, 3.4 mm), + 2 x 2.75 mm at h = 10, 12.5 mm (8, 9, 9.5 mm for d = 1.9, "
-               "2.8, 3.4 mm) until a tall bed is checked (box-size runs in validation/sensitivity/); dt = 2e-7 s for dosing "
+               "2.8, 3.4 mm: at h = 10 mm the 1.0 mm margin gives run 4 +14 %; box-size runs in validation/sensitivity/); dt = 2e-7 s for dosing "
                "(dt run: 1e-7 s within the bed-to-bed scatter), 1e-7 s for bed creation",
     },
     "ci": {
