@@ -53,6 +53,12 @@ SCALES = {
         # 14 % (sensitivity/README.md, "A tall bed"; issue 17 item 2): more powder is displaced there and the
         # small periodic box pushes it into the chamber. Whether 2.75 mm is enough: a 13.5 mm box (tiled).
         "box_margin_mm": {5.0: 1.0, 10.0: 2.75, 12.5: 2.75}, "length_scale": 1.0, "bed_dt": 1e-7, "dt": 2e-7,
+        # Tall beds are settled in a quarter of their box and tiled 2 x 2 (box.tiles_x, tiles_y;
+        # docs/bed-and-dose.md, "Tiles"): a quarter of the settling's cost, and a tiled bed doses as a
+        # settled one (validation/sensitivity/README.md, "Tiled beds": run 1 on a 2 x 2 tiling +1.3 %, inside
+        # the bed-to-bed scatter; run 4 on its tiled 8 mm bed against the settled one). The h = 5 mm beds are
+        # cheap and stay settled whole.
+        "bed_tiles": {5.0: 1, 10.0: 2, 12.5: 2},
         "output_every": 500, "checkpoint_minutes": 10, "reuse": True,
         "why": "thesis scale: thesis PSD; periodic box per tube and bed height: outer diameter + 2 x 1.0 mm at h = "
                "5 mm (4.5, 6 mm for d = 1.9, 3.4 mm), + 2 x 2.75 mm at h = 10, 12.5 mm (8, 9, 9.5 mm for d = 1.9, "
@@ -61,6 +67,7 @@ SCALES = {
     },
     "ci": {
         "psd_scale": 3, "box_mm": 5, "box_margin_mm": None, "length_scale": 0.5, "bed_dt": 1e-6, "dt": 1e-6,
+        "bed_tiles": {5.0: 1, 10.0: 1, 12.5: 1},
         "output_every": 250, "checkpoint_minutes": 60, "reuse": False,
         "why": "regression scale: PSD x 3 (300-660 um), 5 x 5 mm box (outer tube 4.0 mm fits), h and cl halved "
                "(d, z_e, machine speed unchanged), dt = 1e-6 s (Luding collision time on k2max / 11)",
@@ -139,6 +146,19 @@ def material_block(model, scale):
     return "\n".join(lines) + "\n"
 
 
+def bed_tiles(scale, h_mm):
+    """Copies of the settling cell in x and in y (1: the bed is settled whole)."""
+    return SCALES[scale]["bed_tiles"][h_mm]
+
+
+def tiles_block(scale, h_mm, box):
+    n = bed_tiles(scale, h_mm)
+    if n == 1:
+        return ""
+    return ("# settled in one %g x %g mm cell and tiled %d x %d (docs/bed-and-dose.md, \"Tiles\")\n"
+            "tiles_x = %d\ntiles_y = %d\n" % (box / n, box / n, n, n, n, n))
+
+
 def bed_file(scale, model, h_mm, box):
     s = SCALES[scale]
     m = MODELS[model]
@@ -149,12 +169,12 @@ def bed_file(scale, model, h_mm, box):
         "# %s bed, scale %s: %s.\n"
         "# Table 4 bed height %g mm%s, box %g x %g mm; v_set = %g m/s (thesis 3.2.3: %.1f kg/m^3 bulk density).\n"
         'model = "%s"\nseed = %d\ndt = %s\n\n'
-        "[box]\nsize_x = %s\nsize_y = %s\n\n"
+        "[box]\nsize_x = %s\nsize_y = %s\n%s\n"
         "[particles]\ndensity = %s\ndiameters = [%s]\nnumber_fractions = [%s]\n\n"
         "[bed]\nheight = %s\nsettling_velocity = %s\ninsertion_solid_fraction = 0.33\n\n%s"
         % (m["title"], scale, s["why"], h_mm,
            "" if s["length_scale"] == 1 else " (x %g here)" % s["length_scale"], box, box,
-           m["v_set"], m["thesis_bulk_density"], model, SEED, fmt(s["bed_dt"]), dec(box, -3), dec(box, -3),
+           m["v_set"], m["thesis_bulk_density"], model, SEED, fmt(s["bed_dt"]), dec(box, -3), dec(box, -3), tiles_block(scale, h_mm, box),
            fmt(DENSITY), ", ".join(diam), ", ".join(fmt(x) for x in PSD_FRACTIONS),
            h, fmt(m["v_set"]), material_block(model, scale)))
 
@@ -187,7 +207,7 @@ def estimate(scale, row):
 
 
 def bed_estimate(scale, model, h_mm, box):
-    """(particles inserted, steps) of creating one bed. Inserted: bed.fill_factor (1.2) x the bed at solid
+    """(particles inserted, steps) of creating one bed (of its settling cell, when tiled). Inserted: bed.fill_factor (1.2) x the bed at solid
     fraction 0.55 (docs/bed-and-dose.md, bed.count; measured 87,414 for the 74,948 kept of bed_luding_h5_box8).
     Simulated time: the inserted column (fill 1.2 x 0.55 / insertion solid fraction 0.33 = 2 h tall) falls at
     v_set, then ~2 ms of relaxation; measured: Luding h = 5 mm, v_set 0.8 m/s settled after 14.0-14.6 ms
@@ -195,7 +215,8 @@ def bed_estimate(scale, model, h_mm, box):
     validation/calibration/README.md)."""
     s = SCALES[scale]
     h = h_mm * 1e-3 * s["length_scale"]
-    particles = 1.2 * box ** 2 * (h * 1e3) * PARTICLES_PER_MM3 / s["psd_scale"] ** 3
+    cell = box / bed_tiles(scale, h_mm)  # a tiled bed settles one cell
+    particles = 1.2 * cell ** 2 * (h * 1e3) * PARTICLES_PER_MM3 / s["psd_scale"] ** 3
     seconds = 1.2 * 0.55 / 0.33 * h / MODELS[model]["v_set"] + 2e-3
     return particles, seconds / s["bed_dt"]
 

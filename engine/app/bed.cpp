@@ -56,10 +56,18 @@ int run_bed(const BedArguments& a) {
                  sim.time() * 1e3, a.out.c_str(), checkpointing.file.c_str());
     return 130;
   }
-  write_bed_file(a.out, make_bed_file(c, report, sim.state()));
+  BedFile file = make_bed_file(c, report, sim.state()); // tiled when the configuration says so
+  const std::size_t particles = file.state.particles.size();
+  const double box_x = file.box_x, box_y = file.box_y;
+  write_bed_file(a.out, std::move(file));
   std::error_code ec;
   std::filesystem::remove(checkpointing.file, ec); // the bed is written: nothing to resume
-  if (!a.quiet) std::cout << report.describe() << "\nbed: " << a.out << "\n";
+  if (a.quiet) return 0;
+  std::cout << report.describe();
+  if (c.tiles_x > 1 || c.tiles_y > 1)
+    std::printf("\ntiled %d x %d (box.tiles_x, tiles_y): %zu particles, box %.6g x %.6g m", c.tiles_x,
+                c.tiles_y, particles, box_x, box_y);
+  std::cout << "\nbed: " << a.out << "\n";
   return 0;
 }
 

@@ -3,6 +3,7 @@
 // and every floor contact's history carried, which the dynamics below would show at once (a Luding pair
 // without its delta_max is on another branch, a sliding pair without its spring has no friction).
 #include "dosator/error.hpp"
+#include "dosator/process/bed.hpp"
 #include "dosator/process/bed_file.hpp"
 #include "dosator/process/bed_simulation.hpp"
 #include "dosator/process/bed_tiling.hpp"
@@ -13,7 +14,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <set>
+#include <string>
 #include <unordered_map>
 
 using namespace dosator;
@@ -141,4 +144,100 @@ TEST(BedTiling, CopiesOutOfRangeAreRefused) {
               std::string::npos)
         << what;
   }
+}
+
+// Tiles in the configuration (box.tiles_x, tiles_y; bed.hpp): `dosator bed` settles one cell of the box
+// divided by the tiles and writes its copies. By that definition the bed is, bit for bit, the cell's bed
+// settled from the cell's own configuration (same seed) and tiled afterwards; the box is the configured one,
+// and what is per area (bulk density, solid fraction) is the cell's.
+class BedTilesConfig : public test::ScratchDirTest {
+protected:
+  BedConfig config(const std::string& box) {
+    const std::filesystem::path toml = dir / "bed.toml";
+    test::spit(toml, "model = \"luding\"\nseed = 5\ndt = 1e-6\nthreads = 1\n[box]\n" + box +
+                         "\n[particles]\ndiameters = [300e-6, 400e-6]\nnumber_fractions = [0.5, 0.5]\n"
+                         "[bed]\nheight = 1.0e-3\nsettle_rms_speed = 2e-2\ncheck_every = 500\n");
+    return load_bed_config(toml, {});
+  }
+};
+
+TEST_F(BedTilesConfig, TheBedIsItsSettledCellTiled) {
+  const BedConfig whole = config("size_x = 8e-3\nsize_y = 4e-3\ntiles_x = 2\n");
+  EXPECT_EQ(whole.tiles_x, 2);
+  EXPECT_EQ(whole.tiles_y, 1);
+  BedReport report;
+  const Simulation settled = create_bed(whole, report);
+  const BedFile tiled = make_bed_file(whole, report, settled.state());
+
+  const BedConfig cell = config("size_x = 4e-3\nsize_y = 4e-3\n");
+  BedReport cell_report;
+  const Simulation cell_bed = create_bed(cell, cell_report);
+  const BedFile copied = tile_bed(make_bed_file(cell, cell_report, cell_bed.state()), 2, 1, "cell.h5");
+
+  ASSERT_GT(cell_report.kept, 100u);
+  EXPECT_EQ(report.kept, cell_report.kept);
+  EXPECT_EQ(tiled.box_x, 8e-3);
+  EXPECT_EQ(tiled.box_y, 4e-3);
+  const Particles& p = tiled.state.particles;
+  const Particles& q = copied.state.particles;
+  ASSERT_EQ(p.size(), 2 * cell_report.kept);
+  ASSERT_EQ(q.size(), p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    ASSERT_EQ(p.position[k], q.position[k]) << k;
+    ASSERT_EQ(p.velocity[k], q.velocity[k]) << k;
+    ASSERT_EQ(p.id[k], q.id[k]) << k;
+  }
+  EXPECT_EQ(tiled.state.list.history.size(), copied.state.list.history.size());
+  EXPECT_EQ(tiled.bulk_density, cell_report.bulk_density);
+  EXPECT_EQ(tiled.solid_fraction, cell_report.solid_fraction);
+  EXPECT_EQ(tiled.other_numbers.at("tiles_x"), 2.0);
+  EXPECT_EQ(tiled.other_numbers.at("tiles_y"), 1.0);
+  ASSERT_TRUE(tiled.config.has_value());
+  EXPECT_EQ(*tiled.config, whole.toml_text); // the configuration, with its tiles, is what made it
+
+  write_bed_file(dir / "tiled.h5", tiled);
+  EXPECT_EQ(read_bed_file(dir / "tiled.h5").state.particles.size(), p.size());
+}
+
+TEST_F(BedTilesConfig, CellDividesTheBoxAndTheCount) {
+  BedConfig c = config("size_x = 12e-3\nsize_y = 8e-3\ntiles_x = 3\ntiles_y = 2\n");
+  c.count = 10;
+  const BedConfig cell = settling_cell(c);
+  EXPECT_DOUBLE_EQ(cell.box_x, 4e-3);
+  EXPECT_EQ(cell.box_y, 4e-3);
+  EXPECT_EQ(cell.count, 2); // 10 / 6, rounded up
+  EXPECT_EQ(cell.tiles_x, 1);
+  EXPECT_EQ(cell.tiles_y, 1);
+  c.count = 0; // estimated from the height: stays so
+  EXPECT_EQ(settling_cell(c).count, 0);
+}
+
+TEST_F(BedTilesConfig, BadTilesAreNamed) {
+  for (const std::string bad : {"tiles_x = 0", "tiles_y = 65", "tiles_x = -1"}) {
+    const std::string what = test::thrown([&] { (void)config("size_x = 8e-3\nsize_y = 8e-3\n" + bad); });
+    EXPECT_NE(what.find("box." + bad + ": must be 1 to 64"), std::string::npos) << what;
+    EXPECT_NE(what.find("bed.toml"), std::string::npos) << what;
+  }
+  const std::string fraction =
+      test::thrown([&] { (void)config("size_x = 8e-3\nsize_y = 8e-3\ntiles_x = 1.5"); });
+  EXPECT_NE(fraction.find("box.tiles_x"), std::string::npos) << fraction;
+  // 8 mm / 3 = 2.67 mm, below 10 diameters of 0.4 mm
+  const std::string small = test::thrown([&] { (void)config("size_x = 8e-3\nsize_y = 8e-3\ntiles_x = 3"); });
+  EXPECT_NE(
+      small.find("box.tiles_x = 3: gives a settling cell of 0.00266667 m, less than 10 largest particle "
+                 "diameters (0.004 m): use fewer tiles"),
+      std::string::npos)
+      << small;
+  (void)config("size_x = 8e-3\nsize_y = 8e-3\ntiles_x = 2\ntiles_y = 2"); // 4 mm: accepted
+}
+
+// A tiled bed tiled again: the attributes count the copies of the settled bed.
+TEST(BedTiling, TilingATiledBedMultipliesTheCopies) {
+  Simulation sim = test::small_bed();
+  const BedFile b = stepped_small_bed(sim);
+  const BedFile t = tile_bed(tile_bed(b, 2, 1, "a.h5"), 3, 2, "b.h5");
+  EXPECT_EQ(t.other_numbers.at("tiles_x"), 6.0);
+  EXPECT_EQ(t.other_numbers.at("tiles_y"), 2.0);
+  EXPECT_EQ(t.other_text.at("tiled_from"), "b.h5");
+  EXPECT_EQ(t.state.particles.size(), 12 * b.state.particles.size());
 }

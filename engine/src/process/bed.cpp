@@ -18,6 +18,8 @@
 #include <map>
 #include <numbers>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 namespace dosator {
 
@@ -31,6 +33,12 @@ BedConfig load_bed_config(const std::filesystem::path& file, const std::vector<s
   c.box_y = r.number("box.size_y", c.box_y);
   require_positive(c.box_x, r.context("box"), "size_x");
   require_positive(c.box_y, r.context("box"), "size_y");
+  constexpr long max_tiles = 64; // tile_bed's limit
+  for (auto [key, tiles] : {std::pair{"box.tiles_x", &c.tiles_x}, std::pair{"box.tiles_y", &c.tiles_y}}) {
+    const long v = r.integer(key, *tiles);
+    if (v < 1 || v > max_tiles) r.fail(key, "must be 1 to " + std::to_string(max_tiles));
+    *tiles = static_cast<int>(v);
+  }
   c.size_distribution.diameters = r.number_array("particles.diameters", c.size_distribution.diameters);
   c.size_distribution.number_fractions =
       r.number_array("particles.number_fractions", c.size_distribution.number_fractions);
@@ -46,6 +54,16 @@ BedConfig load_bed_config(const std::filesystem::path& file, const std::vector<s
       sum += f[k];
     }
     if (!(sum > 0)) r.fail("particles.number_fractions", "must not all be zero");
+    // A tiled bed's cell (settling_cell) must hold a packing's correlations (bed.hpp, min_cell_diameters).
+    const double d_max = *std::max_element(d.begin(), d.end());
+    for (auto [key, tiles, side] : {std::tuple{"box.tiles_x", c.tiles_x, c.box_x / c.tiles_x},
+                                    std::tuple{"box.tiles_y", c.tiles_y, c.box_y / c.tiles_y}}) {
+      if (tiles == 1 || side >= min_cell_diameters * d_max) continue;
+      std::ostringstream why;
+      why << "gives a settling cell of " << side << " m, less than " << min_cell_diameters
+          << " largest particle diameters (" << min_cell_diameters * d_max << " m): use fewer tiles";
+      r.fail(key, why.str());
+    }
   }
   c.height = r.number("bed.height", c.height);
   require_positive(c.height, r.context("bed"), "height");
@@ -377,8 +395,19 @@ Simulation resumed_bed(const BedConfig& c, const SizeSummary& sizes, const std::
 
 } // namespace
 
-Simulation create_bed(const BedConfig& c, BedReport& report, const BedProgress& progress,
+BedConfig settling_cell(const BedConfig& whole) {
+  BedConfig c = whole;
+  c.box_x = whole.box_x / whole.tiles_x;
+  c.box_y = whole.box_y / whole.tiles_y;
+  const long tiles = static_cast<long>(whole.tiles_x) * whole.tiles_y;
+  c.count = (whole.count + tiles - 1) / tiles;
+  c.tiles_x = c.tiles_y = 1;
+  return c;
+}
+
+Simulation create_bed(const BedConfig& whole, BedReport& report, const BedProgress& progress,
                       const std::atomic<bool>* stop, const BedCheckpointing& checkpointing) {
+  const BedConfig c = settling_cell(whole);
   const SizeSummary sizes = summarise(c.size_distribution);
   SettlingCheckpoints checkpoints(c, checkpointing, stop);
   Simulation sim = checkpointing.resume ? resumed_bed(c, sizes, checkpointing.file, checkpoints)

@@ -5,6 +5,7 @@
 #include "dosator/error.hpp"
 #include "dosator/io/state_file.hpp"
 #include "dosator/process/bed.hpp"
+#include "dosator/process/bed_tiling.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -161,8 +162,9 @@ void write_bed_file(const std::filesystem::path& path, BedFile&& b) {
 BedFile make_bed_file(const BedConfig& c, const BedReport& report, Simulation::State state) {
   BedFile b;
   b.state = std::move(state);
-  b.box_x = c.box_x;
-  b.box_y = c.box_y;
+  const BedConfig cell = settling_cell(c); // the box the state was settled in
+  b.box_x = cell.box_x;
+  b.box_y = cell.box_y;
   b.bed_height = c.height;
   b.density = c.material.density;
   b.model = std::string(to_string(c.model));
@@ -173,7 +175,13 @@ BedFile make_bed_file(const BedConfig& c, const BedReport& report, Simulation::S
   b.bulk_density = report.bulk_density;
   b.solid_fraction = report.solid_fraction;
   b.dt = c.dt;
-  return b;
+  if (c.tiles_x == 1 && c.tiles_y == 1) return b;
+  // The copies of the settled cell (bed_tiling.hpp). The configuration says how (box.tiles_x, tiles_y);
+  // tile_bed's comment line is left off: it is written for `dosator tile-bed`.
+  BedFile tiled =
+      tile_bed(b, c.tiles_x, c.tiles_y, "its settling cell (" + c.source + ", box.tiles_x, tiles_y)");
+  tiled.config = c.toml_text;
+  return tiled;
 }
 
 } // namespace dosator

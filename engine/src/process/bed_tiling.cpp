@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace dosator {
@@ -73,8 +74,11 @@ BedFile tile_bed(const BedFile& bed, int nx, int ny, const std::string& source) 
     t.wall_history[g] = std::move(slot);
   }
   out.other_text["tiled_from"] = source;
-  out.other_numbers["tiles_x"] = nx;
-  out.other_numbers["tiles_y"] = ny;
+  // Copies of the settled bed: a tiled bed tiled again holds the product.
+  for (auto [key, n_copies] : {std::pair{"tiles_x", nx}, std::pair{"tiles_y", ny}}) {
+    const auto it = bed.other_numbers.find(key);
+    out.other_numbers[key] = n_copies * (it == bed.other_numbers.end() ? 1.0 : it->second);
+  }
   if (out.config)
     *out.config += "\n# tiled " + std::to_string(nx) + " x " + std::to_string(ny) +
                    " by dosator tile-bed from " + source + ": the box is tiles_x box_x by tiles_y box_y\n";

@@ -21,6 +21,10 @@ struct BedConfig {
   Material material; // particles and floor (the floor may get its own table: floor_material)
   Material floor_material;
   double box_x = 6e-3, box_y = 6e-3; // periodic box sides [m]
+  // box.tiles_x, box.tiles_y: the box is settled as one cell of box_x / tiles_x by box_y / tiles_y and
+  // filled with tiles_x x tiles_y copies of it (process/bed_tiling.hpp): a quarter of the settling's
+  // cost for 2 x 2. 1 x 1: settled whole.
+  int tiles_x = 1, tiles_y = 1;
   SizeDistribution size_distribution = thesis_size_distribution();
   double height = 5e-3;                   // bed height h after trimming [m]
   long count = 0;                         // particles to insert; 0 = estimate from height and fill_factor
@@ -41,6 +45,14 @@ struct BedConfig {
 
 // Reads BED.toml (see docs/bed-and-dose.md); unknown keys and bad values throw InputError.
 BedConfig load_bed_config(const std::filesystem::path& file, const std::vector<std::string>& overrides);
+
+// The configuration of the cell a tiled bed is settled in: the box divided by the tiles, bed.count (when
+// given) divided and rounded up, tiles 1 x 1. `c` itself when it is not tiled.
+BedConfig settling_cell(const BedConfig& c);
+
+// The smallest side of a settling cell, in largest particle diameters: a packing is correlated over a few
+// diameters (bed_tiling.hpp), and the copies of a smaller cell would repeat structure a real bed lacks.
+inline constexpr double min_cell_diameters = 10.0;
 
 struct SlabDensity {
   double z_lo, z_hi;     // [m]
@@ -69,7 +81,9 @@ struct BedCheckpointing {
 // Progress callback: (simulated time, rms speed, particle-steps per second).
 using BedProgress = std::function<void(double, double, double)>;
 
-// Creates the bed; returns the simulation (box, floor wall, settled and trimmed particles with history).
+// Creates the bed; returns the simulation (box, floor wall, settled and trimmed particles with history). A
+// tiled configuration is settled in its cell (settling_cell): the simulation is the cell's, and
+// make_bed_file (bed_file.hpp) tiles it.
 // `stop` (a signal handler's flag) is polled every 64 steps of the settling and after each settling check:
 // when it is raised, create_bed writes a checkpoint (if `checkpointing` has a file) and returns with
 // report.interrupted set and the bed unfinished. With checkpointing.resume the insertion is skipped and the
