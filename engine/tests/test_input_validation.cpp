@@ -449,8 +449,9 @@ TEST(Validation, EngineConstructionRejected) {
   EXPECT_NO_THROW(run_contact_case(forced, true)); // --force-dt runs anyway
 }
 
-// Reuse of beds and traces by `dosator validate` keys on the meaning of the configuration, not its layout.
-TEST(SameConfiguration, IgnoresCommentsAndNumberLayoutButNotValuesOrOverrides) {
+// Reuse of beds and traces by `dosator validate` keys on the meaning of the configuration, not its layout:
+// the table the run reads, overrides applied.
+TEST(SameConfiguration, IgnoresCommentsAndNumberLayoutButNotValues) {
   const std::string a =
       "# run 8\nmodel = \"luding\"\ndt = 1e-7\n[process]\nmachine_speed = 2500\ngap = 0.6e-3\n"
       "[particles]\ndiameters = [100e-6, 130e-6]\n";
@@ -469,6 +470,26 @@ TEST(SameConfiguration, IgnoresCommentsAndNumberLayoutButNotValuesOrOverrides) {
   EXPECT_FALSE(dosator::same_configuration("model = \"luding\"\n", "model = 1\n")); // type differs
   EXPECT_FALSE(dosator::same_configuration("x = [", "x = [ "));                     // not TOML: verbatim only
   EXPECT_TRUE(dosator::same_configuration("x = [", "x = ["));
+}
+
+// An override is compared by what it does: a file and another file with an override that makes it the
+// first are the same run (a study point that is a Table 4 run); an override that changes a value is not.
+TEST(SameConfiguration, ComparesTheConfigurationTheOverridesMake) {
+  const std::string run8 = "model = \"luding\"\n[process]\nmachine_speed = 2500.0\ngap = 0.6e-3\n";
+  const std::string run7 = "model = \"luding\"\n[process]\nmachine_speed = 500.0\ngap = 0.6e-3\n";
+  EXPECT_TRUE(dosator::same_configuration(run7, run8 + "\n# --set process.machine_speed=500.0"));
+  EXPECT_TRUE(dosator::same_configuration(run8 + "\n# --set process.gap=6e-04", run8));
+  EXPECT_FALSE(dosator::same_configuration(run8 + "\n# --set process.gap=8e-04", run8));
+  // In order, the last of one key wins.
+  EXPECT_TRUE(dosator::same_configuration(
+      run8 + "\n# --set process.gap=8e-04\n# --set process.gap=6e-4", run8));
+  EXPECT_FALSE(dosator::same_configuration(
+      run8 + "\n# --set process.gap=6e-4\n# --set process.gap=8e-04", run8));
+  // A new key, a new table, a bare word (a string, as the reader takes it).
+  EXPECT_TRUE(dosator::same_configuration("seed = 3\n" + run8, run8 + "\n# --set seed=3"));
+  EXPECT_TRUE(dosator::same_configuration(run8 + "[bed]\nheight = 5e-3\n", run8 + "\n# --set bed.height=0.005"));
+  EXPECT_TRUE(dosator::same_configuration("model = \"hertz\"\n", "model = \"luding\"\n# --set model=hertz"));
+  EXPECT_FALSE(dosator::same_configuration(run8 + "\n# --set process=1", run8 + "\n# --set process=1 ")); // cannot apply
 }
 
 // Issue 14: a configuration that is not a regular file is refused by name: a directory (read as an empty

@@ -57,6 +57,34 @@ std::string show(const toml::node& n) {
   return s.str();
 }
 
+
+// The "key=value" overrides applied to `table` in order (a later one of the same key wins); a value that
+// does not parse as a TOML value is a string.
+void apply_overrides_to(toml::table& table, const std::vector<std::string>& overrides, const std::string& source) {
+  for (const std::string& o : overrides) {
+    const std::size_t eq = o.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError(source + ": --set '" + o + "' must have the form key=value");
+    const std::string key = o.substr(0, eq), value = o.substr(eq + 1);
+    toml::table parsed;
+    bool ok = true;
+    try {
+      parsed = toml::parse("v = " + value);
+    } catch (const toml::parse_error&) {
+      ok = false;
+    }
+    if (ok && parsed.get("v") != nullptr) {
+      toml::node_view<toml::node> v = parsed["v"];
+      v.visit([&](auto&& x) {
+        using T = std::decay_t<decltype(x)>;
+        set_dotted(table, key, T(x), source);
+      });
+    } else {
+      set_dotted(table, key, toml::value<std::string>(value), source); // bare words are strings
+    }
+  }
+}
+
 } // namespace
 
 ConfigReader::ConfigReader(const std::filesystem::path& file, const std::vector<std::string>& overrides)
@@ -84,28 +112,7 @@ ConfigReader::ConfigReader(toml::table table, std::string source, const std::vec
 }
 
 void ConfigReader::apply_overrides(const std::vector<std::string>& overrides) {
-  for (const std::string& o : overrides) {
-    const std::size_t eq = o.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw InputError(source_ + ": --set '" + o + "' must have the form key=value");
-    const std::string key = o.substr(0, eq), value = o.substr(eq + 1);
-    toml::table parsed;
-    bool ok = true;
-    try {
-      parsed = toml::parse("v = " + value);
-    } catch (const toml::parse_error&) {
-      ok = false;
-    }
-    if (ok && parsed.get("v") != nullptr) {
-      toml::node_view<toml::node> v = parsed["v"];
-      v.visit([&](auto&& x) {
-        using T = std::decay_t<decltype(x)>;
-        set_dotted(table_, key, T(x), source_);
-      });
-    } else {
-      set_dotted(table_, key, toml::value<std::string>(value), source_); // bare words are strings
-    }
-  }
+  apply_overrides_to(table_, overrides, source_);
 }
 
 const toml::node* ConfigReader::lookup(std::string_view key) {
@@ -243,15 +250,24 @@ bool same_node(const toml::node& a, const toml::node& b) {
   return a.value<toml::date_time>() == b.value<toml::date_time>();
 }
 
+// The table a run reads from a stored configuration: the text's TOML with its "# --set" lines applied, as
+// ConfigReader applies them.
+toml::table effective_table(std::string_view text) {
+  toml::table t = toml::parse(text);
+  apply_overrides_to(t, override_lines(text), "the stored configuration");
+  return t;
+}
+
 } // namespace
 
 bool same_configuration(std::string_view a, std::string_view b) {
   if (a == b) return true;
-  if (override_lines(a) != override_lines(b)) return false;
   try {
-    return same_table(toml::parse(a), toml::parse(b));
+    return same_table(effective_table(a), effective_table(b));
   } catch (const toml::parse_error&) {
     return false; // not TOML: only identical text is the same configuration
+  } catch (const InputError&) {
+    return false; // an override that cannot apply (no run was made from it)
   }
 }
 

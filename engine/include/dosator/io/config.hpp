@@ -49,10 +49,13 @@ private:
 // per override.
 std::string configuration_text(const std::filesystem::path& file, const std::vector<std::string>& overrides);
 
-// True if two stored configuration texts (configuration_text) mean the same run: the same TOML keys with
-// the same values (integers and floats compared by value, so `2500` equals `2500.0` and `6.0e-3` equals
-// `6e-3`; comments and layout ignored) and the same "# --set" overrides in the same order. Text that does
-// not parse as TOML is compared verbatim. `dosator validate` reuses a bed or trace only if this holds.
+// True if two stored configuration texts (configuration_text) mean the same run: with each text's "# --set"
+// overrides applied to its TOML as ConfigReader applies them, the same keys with the same values (integers
+// and floats compared by value, so `2500` equals `2500.0` and `6.0e-3` equals `6e-3`; comments and layout
+// ignored). So a file with gap = 1e-3 and `--set process.gap=6e-4` is the same run as a file with gap =
+// 6e-4: the reader sees the same table (a study's point that is a Table 4 run takes its trace). Text that
+// does not parse as TOML is compared verbatim. `dosator validate` and `study` reuse a bed or trace only if
+// this holds.
 bool same_configuration(std::string_view a, std::string_view b);
 
 } // namespace dosator
