@@ -481,15 +481,17 @@ TEST(SameConfiguration, ComparesTheConfigurationTheOverridesMake) {
   EXPECT_TRUE(dosator::same_configuration(run8 + "\n# --set process.gap=6e-04", run8));
   EXPECT_FALSE(dosator::same_configuration(run8 + "\n# --set process.gap=8e-04", run8));
   // In order, the last of one key wins.
-  EXPECT_TRUE(dosator::same_configuration(
-      run8 + "\n# --set process.gap=8e-04\n# --set process.gap=6e-4", run8));
-  EXPECT_FALSE(dosator::same_configuration(
-      run8 + "\n# --set process.gap=6e-4\n# --set process.gap=8e-04", run8));
+  EXPECT_TRUE(
+      dosator::same_configuration(run8 + "\n# --set process.gap=8e-04\n# --set process.gap=6e-4", run8));
+  EXPECT_FALSE(
+      dosator::same_configuration(run8 + "\n# --set process.gap=6e-4\n# --set process.gap=8e-04", run8));
   // A new key, a new table, a bare word (a string, as the reader takes it).
   EXPECT_TRUE(dosator::same_configuration("seed = 3\n" + run8, run8 + "\n# --set seed=3"));
-  EXPECT_TRUE(dosator::same_configuration(run8 + "[bed]\nheight = 5e-3\n", run8 + "\n# --set bed.height=0.005"));
+  EXPECT_TRUE(
+      dosator::same_configuration(run8 + "[bed]\nheight = 5e-3\n", run8 + "\n# --set bed.height=0.005"));
   EXPECT_TRUE(dosator::same_configuration("model = \"hertz\"\n", "model = \"luding\"\n# --set model=hertz"));
-  EXPECT_FALSE(dosator::same_configuration(run8 + "\n# --set process=1", run8 + "\n# --set process=1 ")); // cannot apply
+  EXPECT_FALSE(dosator::same_configuration(run8 + "\n# --set process=1",
+                                           run8 + "\n# --set process=1 ")); // cannot apply
 }
 
 // Issue 14: a configuration that is not a regular file is refused by name: a directory (read as an empty

@@ -57,14 +57,15 @@ std::string show(const toml::node& n) {
   return s.str();
 }
 
-
 // The "key=value" overrides applied to `table` in order (a later one of the same key wins); a value that
 // does not parse as a TOML value is a string.
-void apply_overrides_to(toml::table& table, const std::vector<std::string>& overrides, const std::string& source) {
+void apply_overrides_to(toml::table& table, const std::vector<std::string>& overrides,
+                        const std::string& source) {
   for (const std::string& o : overrides) {
     const std::size_t eq = o.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw InputError(source + ": --set '" + o + "' must have the form key=value");
+      throw InputError(
+          std::string(source).append(": --set '").append(o).append("' must have the form key=value"));
     const std::string key = o.substr(0, eq), value = o.substr(eq + 1);
     toml::table parsed;
     bool ok = true;
