@@ -166,9 +166,15 @@ void print_plan(const Suite& suite, const std::vector<RunEntry>& runs, const std
   }
 }
 
-void print_commands(const std::vector<Task>& tasks) {
-  for (const Task& t : tasks)
-    if (t.state != TaskState::reused) std::printf("  %s\n", quote_command(t.argv).c_str());
+// Each command with its own estimate as a shell comment (a bed: its own cost; a run: what is left of it), so
+// that the runs can be chosen cheapest first and a line still pastes into a shell.
+void print_commands(const Suite& suite, const std::vector<Task>& tasks, const Settings& s) {
+  for (const Task& t : tasks) {
+    if (t.state == TaskState::reused) continue;
+    const double cost = t.is_bed ? suite.bed(t.name).estimated_cost() : t.cost;
+    std::printf("  %s   # %.3g particle-steps, ~%.0f min\n", quote_command(t.argv).c_str(), cost,
+                cost / (planning_rate_per_thread * s.threads) / 60);
+  }
 }
 
 // The folders; without reuse, no stale checkpoint may resume a run.
@@ -293,7 +299,7 @@ int run_validation(const ValidateOptions& o) {
   std::vector<Task> tasks = plan_tasks(suite, runs_to_compute(suite, runs, o, s, stored), o, s);
   print_plan(suite, runs, tasks, o, s, stored);
   if (o.dry_run) {
-    print_commands(tasks);
+    print_commands(suite, tasks, s);
     return 0;
   }
   prepare_work_folder(tasks, s);

@@ -21,5 +21,8 @@ step=$(sed -n 's/.*resuming .*run01_luding.h5 at step \([0-9]*\)$/\1/p' <<<"$pla
 planned=$(sed -n 's/.*estimated \([0-9.e+]*\) particle-steps to compute.*/\1/p' <<<"$plan")
 awk -v p="$planned" -v k="$step" 'BEGIN { want = 532 * (69066 - k); exit !(p > 0 && (p - want) / want < 5e-3 && (want - p) / want < 5e-3) }' ||
   fail "planned $planned particle-steps, expected 532 x (69066 - $step)"
+# the run's command carries what is left of it as a shell comment (the one task: the plan's total)
+grep " dose .*run01_luding.toml" <<<"$plan" | grep -qF -- "--resume   # $planned particle-steps, ~" ||
+  fail "the resumed run's command does not say its $planned particle-steps"
 "$dosator" "${args[@]}" || fail "the resumed run did not pass the bitwise gate"
 echo "plan_resumed: the plan counts the run from step $step, and the resumed run passes the gate"
