@@ -55,7 +55,7 @@ std::string configuration_text(const std::filesystem::path& file, const std::vec
 // ignored). So a file with gap = 1e-3 and `--set process.gap=6e-4` is the same run as a file with gap =
 // 6e-4: the reader sees the same table (a study's point that is a Table 4 run takes its trace). Text that
 // does not parse as TOML is compared verbatim. `dosator validate` and `study` reuse a bed or trace only if
-// this holds.
+// this holds. (A comment line of the file itself that begins with "# --set " reads as an override here.)
 bool same_configuration(std::string_view a, std::string_view b);
 
 } // namespace dosator

@@ -17,7 +17,7 @@ namespace dosator {
 // ids (copy t = tx + nx ty holds id + t x bed's next_id), the pair list rebuilt for the larger box with
 // every pair's history carried from the bed, the floor's histories copied, time and step count kept. Its
 // attributes are the bed's with box_x, box_y multiplied and `tiled_from` (source, the file the caller
-// names), `tiles_x`, `tiles_y` added; the configuration text gets a comment line saying so (its [box]
+// names), `tiles_x`, `tiles_y` (the copies of the settled bed: a tiled bed's own tiles times nx, ny) added; the configuration text gets a comment line saying so (its [box]
 // is the source's). InputError unless 1 <= nx, ny <= 64 and the result has fewer than 2^32 particles.
 BedFile tile_bed(const BedFile& bed, int nx, int ny, const std::string& source);
 
