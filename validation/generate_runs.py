@@ -39,6 +39,18 @@ WALL = 0.3e-3                                     # tube wall thickness (docs/be
 SEED = 8
 PARTICLES_PER_MM3 = 230.0                         # thesis PSD at solid fraction ~0.55 (NOTES)
 
+# The measured bed-to-bed scatter of the final mass (the report reads every deviation against it; issue 17):
+# the same run on beds that differ only in the seed. Each entry is measured on one run and applied to the
+# runs of its class (stated in `what`); the masses are the traces' final masses [mg]. Keyed by suite name.
+SCATTER = {
+    "full": [
+        {"model": "luding", "runs": [1, 8],
+         "finals_mg": [5.697, 5.585, 5.723, 5.590],
+         "what": "run 1 on four 4.5 mm beds (seeds 8-11, dt 2e-7 s; validation/sensitivity/README.md, "
+                 "'Scatter'), applied to the h = 5 mm runs at 2500 cph"},
+    ],
+}
+
 # Scales. length_scale multiplies the bed height h and the chamber length cl (d, z_e, n unchanged);
 # psd_scale multiplies every particle diameter. See validation/README.md for the reasoning.
 # box_margin_mm: the periodic box of a run is its outer tube diameter + 2 x margin, rounded up to 0.5 mm
@@ -267,6 +279,9 @@ def suite(name, scale, models, rows):
                       'bed = "%s"' % bed_name(scale, model, row["h_mm"], box_mm(scale, row["d_mm"], row["h_mm"])),
                       'config = "%s.toml"' % rname,
                       "estimated_particles = %d" % round(particles), "estimated_steps = %d" % round(steps), ""]
+    for e in SCATTER.get(name, []):
+        lines += ["[[scatter]]", 'model = "%s"' % e["model"], "runs = [%s]" % ", ".join(str(r) for r in e["runs"]),
+                  "finals_mg = [%s]" % ", ".join(fmt(m) for m in e["finals_mg"]), 'what = "%s"' % e["what"], ""]
     lines.insert(7, "# estimated cost: %.3g particle-steps in all" % total)
     out["suite.toml"] = "\n".join(lines)
     return out

@@ -5,6 +5,7 @@
 #include "dosator/io/config.hpp"
 #include "dosator/io/trace_file.hpp"
 #include "dosator/process/bed_file.hpp"
+#include "dosator/validation/suite.hpp"
 #include "dosator/version.hpp"
 #include "report_files.hpp"
 #include "tasks.hpp"
@@ -53,6 +54,50 @@ std::string report_table(const std::vector<ReportRow>& rows) {
   };
   o << "| **mean \\|dev\\|** | | | | | | | " << mean(th) << " | | " << mean(eh) << " | | " << mean(tl)
     << " | | " << mean(el) << " |\n";
+  return o.str();
+}
+
+std::string scatter_section(const Suite& suite, const std::vector<ReportRow>& rows) {
+  if (suite.scatter.empty()) return {};
+  auto join = [](const std::vector<std::string>& items, const char* sep) {
+    std::string out;
+    for (const std::string& x : items)
+      out += (out.empty() ? "" : sep) + x;
+    return out;
+  };
+  std::ostringstream o;
+  o << "## Against the bed-to-bed scatter\n\nThe same run on beds that differ only in their random insertion "
+       "(the seed) doses different masses, so a deviation from the experiment says something about the "
+       "model only beyond that scatter. Measured (sample standard deviation of the final mass over the beds, "
+       "relative to their mean):\n\n"
+       "| model | measured | beds | final masses [mg] | mean [mg] | sd [%] | applied to runs |\n"
+       "|---|---|---:|---|---:|---:|---|\n";
+  for (const ScatterEntry& e : suite.scatter) {
+    std::vector<std::string> masses, runs;
+    for (double m : e.finals_mg)
+      masses.push_back(strprintf("%.3f", m));
+    for (int r : e.runs)
+      runs.push_back(std::to_string(r));
+    o << "| " << e.model << " | " << e.what << " | " << e.finals_mg.size() << " | " << join(masses, ", ")
+      << strprintf(" | %.3f | %.2f | ", e.mean_mg(), 100 * e.relative_sd()) << join(runs, ", ") << " |\n";
+  }
+  o << "\nEach computed run against the scatter that applies to it: outside it when |dev| > 2 sd (the model, "
+       "its parameters or the experiment differ by more than a bed does), within it otherwise.\n\n"
+       "| run | model | dev [%] | sd [%] | \\|dev\\| / sd | reading |\n|---:|---|---:|---:|---:|---|\n";
+  for (const ReportRow& r : rows)
+    for (const auto& [model, mass] : {std::pair{"hertz", r.hertz_mg}, std::pair{"luding", r.luding_mg}}) {
+      if (!mass) continue;
+      const double dev = deviation_pct(*mass, r.table4.experiment_mg);
+      const ScatterEntry* e = suite.scatter_for(model, r.table4.run);
+      if (e == nullptr) {
+        o << strprintf("| %d | %s | %+.2f | - | - | no scatter measured for this run |\n", r.table4.run,
+                       model, dev);
+        continue;
+      }
+      const double sd = 100 * e->relative_sd(), ratio = std::abs(dev) / sd;
+      o << strprintf("| %d | %s | %+.2f | %.2f | %.1f | %s |\n", r.table4.run, model, dev, sd, ratio,
+                     ratio > 2 ? "outside the scatter" : "within the scatter");
+    }
   return o.str();
 }
 
@@ -156,7 +201,8 @@ void write_readme(const fs::path& file, const Suite& suite, const fs::path& work
         << "100 (m - m_exp) / m_exp. Runs not yet simulated show `-`; the mean |dev| is over the rows with a "
            "value.\n\n"
         << "Scale: " << suite.description << ".\n\n"
-        << table << "\n## Beds\n\n"
+        << table << "\n"
+        << scatter_section(suite, c.rows) << "\n## Beds\n\n"
         << bed_table(suite, c.beds_used, work / "beds")
         << "\nThesis (3.2.3): Luding 819.1 kg/m^3 at v_set = 0.8 m/s, "
         << "Hertz 807.6 kg/m^3 at v_set = 0.6 m/s.\n\n## Traces\n\nCost per run: wall time over all "

@@ -23,6 +23,27 @@ const BedEntry& Suite::bed(const std::string& bed_name) const {
   throw InputError(file.string() + ": no bed named \"" + bed_name + "\"");
 }
 
+const ScatterEntry* Suite::scatter_for(const std::string& model, int run) const {
+  for (const ScatterEntry& e : scatter)
+    if (e.model == model && std::find(e.runs.begin(), e.runs.end(), run) != e.runs.end()) return &e;
+  return nullptr;
+}
+
+double ScatterEntry::mean_mg() const {
+  double sum = 0;
+  for (double m : finals_mg)
+    sum += m;
+  return sum / static_cast<double>(finals_mg.size());
+}
+
+double ScatterEntry::relative_sd() const {
+  const double mean = mean_mg();
+  double sq = 0;
+  for (double m : finals_mg)
+    sq += (m - mean) * (m - mean);
+  return std::sqrt(sq / static_cast<double>(finals_mg.size() - 1)) / mean;
+}
+
 fs::path suite_manifest(const fs::path& validation_dir, const std::string& name) {
   if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
     throw InputError("--suite " + name + ": a suite name is a folder name under validation/runs/");
@@ -95,6 +116,35 @@ void read_runs(const toml::table& root, const fs::path& dir, const std::string& 
   }
 }
 
+// The [[scatter]] entries: a model, the runs, two or more positive masses, a description; a run of a model
+// has one yardstick at most.
+void read_scatter(const toml::table& root, const std::string& where, Suite& s) {
+  const toml::array* entries = array_of_tables(root, "scatter", where);
+  if (!entries) return;
+  for (std::size_t k = 0; k < entries->size(); ++k) {
+    const std::string at = where + ": [[scatter]] #" + std::to_string(k + 1);
+    TableReader r(*entries->get(k)->as_table(), at);
+    ScatterEntry e;
+    e.model = r.string("model", true);
+    if (!ContactLaws::find(e.model))
+      throw InputError(at + ": model must be one of " + ContactLaws::quoted_names());
+    for (double run : r.numbers("runs", true)) {
+      if (run != std::floor(run) || run < 1) throw InputError(at + ": runs must be Table 4 run numbers >= 1");
+      e.runs.push_back(static_cast<int>(run));
+    }
+    e.finals_mg = r.numbers("finals_mg", true);
+    if (e.finals_mg.size() < 2) throw InputError(at + ": finals_mg needs two beds or more");
+    if (std::any_of(e.finals_mg.begin(), e.finals_mg.end(), [](double m) { return !(m > 0); }))
+      throw InputError(at + ": finals_mg must be masses > 0");
+    e.what = r.string("what", true);
+    r.finish();
+    for (int run : e.runs)
+      if (s.scatter_for(e.model, run) != nullptr)
+        throw InputError(at + ": run " + std::to_string(run) + " (" + e.model + ") has a scatter already");
+    s.scatter.push_back(e);
+  }
+}
+
 } // namespace
 
 Suite load_suite(const fs::path& manifest) {
@@ -125,6 +175,8 @@ Suite load_suite(const fs::path& manifest) {
   read_beds(root, dir, where, names, s);
   r.skip("run");
   read_runs(root, dir, where, names, s);
+  r.skip("scatter");
+  read_scatter(root, where, s);
   r.finish();
   if (s.runs.empty()) throw InputError(where + ": the suite lists no [[run]]");
   return s;

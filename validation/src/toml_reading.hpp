@@ -83,6 +83,25 @@ public:
     if (!n->as_table()) throw InputError(where_ + ": " + key + " must be a table [" + key + "]");
     return n->as_table();
   }
+  // An array of finite numbers (InputError naming the key otherwise); empty when absent and not required.
+  std::vector<double> numbers(const std::string& key, bool required) {
+    used_.insert(key);
+    const toml::node* n = t_.get(key);
+    if (!n) {
+      if (required) throw InputError(where_ + ": missing key \"" + key + "\"");
+      return {};
+    }
+    const toml::array* a = n->as_array();
+    if (!a) throw InputError(where_ + ": " + key + " must be an array of numbers");
+    std::vector<double> out;
+    for (const toml::node& x : *a) {
+      const auto v = x.value<double>();
+      if (!v || !std::isfinite(*v))
+        throw InputError(where_ + ": " + key + " must be an array of finite numbers");
+      out.push_back(*v);
+    }
+    return out;
+  }
   void skip(const std::string& key) { used_.insert(key); }
   void finish() const {
     for (const auto& [k, v] : t_)

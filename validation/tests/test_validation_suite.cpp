@@ -237,6 +237,70 @@ TEST(Manifest, SyntheticManifestAndErrors) {
   EXPECT_THROW(suite_manifest(validation_dir, "../x"), InputError);
 }
 
+// [[scatter]]: a measured bed-to-bed scatter and the report's reading of deviations against it. The four
+// masses are run 1's four beds (validation/sensitivity/README.md); mean and sample sd by numpy: 5.64875 mg,
+// 1.26659 %.
+TEST(Manifest, ScatterEntriesAndTheReadingOfDeviations) {
+  TempDir d;
+  write(d.path / "bed.toml", "");
+  write(d.path / "run.toml", "");
+  const std::string head = "suite = \"t\"\ntable4 = \"../x.csv\"\n";
+  const std::string body = "[[bed]]\nname = \"b\"\nconfig = \"bed.toml\"\n"
+                           "[[run]]\nname = \"r\"\ntable4_run = 1\nmodel = \"luding\"\nbed = \"b\"\n"
+                           "config = \"run.toml\"\n";
+  const std::string scatter = "[[scatter]]\nmodel = \"luding\"\nruns = [1, 2]\n"
+                              "finals_mg = [5.697, 5.585, 5.723, 5.590]\nwhat = \"run 1, four seeds\"\n";
+  write(d.path / "ok.toml", head + body + scatter);
+  const Suite s = load_suite(d.path / "ok.toml");
+  ASSERT_EQ(s.scatter.size(), 1u);
+  EXPECT_NEAR(s.scatter[0].mean_mg(), 5.64875, 1e-12);
+  EXPECT_NEAR(100 * s.scatter[0].relative_sd(), 1.2665918, 1e-6);
+  EXPECT_EQ(s.scatter_for("luding", 2), &s.scatter[0]);
+  EXPECT_EQ(s.scatter_for("luding", 8), nullptr);
+  EXPECT_EQ(s.scatter_for("hertz", 1), nullptr);
+
+  auto row = [](int run, double experiment, std::optional<double> luding) {
+    ReportRow r;
+    r.table4.run = run;
+    r.table4.experiment_mg = experiment;
+    r.luding_mg = luding;
+    return r;
+  };
+  // run 1: -5.00 % = 3.9 sd (outside); run 2: -0.88 % = 0.7 sd (within); run 8: no yardstick; run 3 not run.
+  const std::string t = scatter_section(
+      s, {row(1, 6.0, 5.7), row(2, 5.7, 5.65), row(3, 6.3, std::nullopt), row(8, 19.9, 19.44)});
+  EXPECT_NE(t.find("| luding | run 1, four seeds | 4 | 5.697, 5.585, 5.723, 5.590 | 5.649 | 1.27 | 1, 2 |"),
+            std::string::npos)
+      << t;
+  EXPECT_NE(t.find("| 1 | luding | -5.00 | 1.27 | 3.9 | outside the scatter |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| 2 | luding | -0.88 | 1.27 | 0.7 | within the scatter |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| 8 | luding | -2.31 | - | - | no scatter measured for this run |"), std::string::npos)
+      << t;
+  EXPECT_EQ(t.find("| 3 |"), std::string::npos) << t;
+  // A suite without [[scatter]] has no such section.
+  write(d.path / "none.toml", head + body);
+  EXPECT_EQ(scatter_section(load_suite(d.path / "none.toml"), {row(1, 6.0, 5.7)}), "");
+
+  auto expect_error = [&](const std::string& entry, const std::string& part) {
+    write(d.path / "bad.toml", head + body + entry);
+    try {
+      load_suite(d.path / "bad.toml");
+      ADD_FAILURE() << "no error for: " << part;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  const std::string m = "[[scatter]]\nmodel = \"luding\"\nwhat = \"w\"\n";
+  expect_error(m + "runs = [1]\nfinals_mg = [5.7]\n", "[[scatter]] #1: finals_mg needs two beds or more");
+  expect_error(m + "runs = [1]\nfinals_mg = [5.7, -1]\n", "finals_mg must be masses > 0");
+  expect_error(m + "runs = [1.5]\nfinals_mg = [5.7, 5.6]\n", "runs must be Table 4 run numbers >= 1");
+  expect_error(m + "runs = [1]\nfinals_mg = [5.7, \"x\"]\n", "finals_mg must be an array of finite numbers");
+  expect_error(m + "runs = [1]\nfinals_mg = [5.7, 5.6]\nseed = 3\n", "unknown key \"seed\"");
+  expect_error(scatter + scatter, "[[scatter]] #2: run 1 (luding) has a scatter already");
+  expect_error("[[scatter]]\nmodel = \"dem\"\nruns = [1]\nfinals_mg = [1, 2]\nwhat = \"w\"\n",
+               "model must be");
+}
+
 TEST(Manifest, RunListAndSelection) {
   EXPECT_EQ(parse_run_list("1,8"), (std::vector<int>{1, 8}));
   EXPECT_EQ(parse_run_list("8, 1,10-12,8"), (std::vector<int>{1, 8, 10, 11, 12}));

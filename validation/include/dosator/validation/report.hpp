@@ -19,4 +19,11 @@ struct ReportRow {
 // (over the rows that have a value).
 std::string report_table(const std::vector<ReportRow>& rows);
 
+struct Suite;
+// The section that reads each computed deviation against the bed-to-bed scatter of the suite's [[scatter]]
+// entries (suite.hpp): the measurements (masses, mean, relative sample sd, the runs each is applied to), then
+// per computed run its deviation, the sd that applies, |dev| / sd and the reading: outside the scatter when
+// |dev| > 2 sd. Empty when the suite has no [[scatter]].
+std::string scatter_section(const Suite& suite, const std::vector<ReportRow>& rows);
+
 } // namespace dosator::validation

@@ -27,6 +27,18 @@ struct RunEntry {
   double estimated_cost() const { return estimated_particles * estimated_steps; }
 };
 
+// A measured bed-to-bed scatter of the dosed (final) mass (key [[scatter]]): one run dosed on several beds of
+// one configuration that differ only in the random insertion (the seed), the yardstick against which the
+// report reads the deviations of the runs it is applied to.
+struct ScatterEntry {
+  std::string model;             // "luding" or "hertz"
+  std::vector<int> runs;         // the Table 4 runs it is applied to
+  std::vector<double> finals_mg; // the final masses measured, one per bed (>= 2)
+  std::string what;              // what was measured and where it is documented (quoted in the report)
+  double mean_mg() const;
+  double relative_sd() const; // sample standard deviation / mean
+};
+
 struct Suite {
   std::string name, description;
   std::filesystem::path file, table4, reference_dir; // absolute
@@ -36,7 +48,10 @@ struct Suite {
   Tolerance tolerance;
   std::vector<BedEntry> beds;
   std::vector<RunEntry> runs;
+  std::vector<ScatterEntry> scatter;
   const BedEntry& bed(const std::string& name) const; // throws InputError
+  // The scatter applied to Table 4 run `run` of `model`; nullptr if none is.
+  const ScatterEntry* scatter_for(const std::string& model, int run) const;
 };
 
 // Reads a manifest; paths in it are relative to its folder. Unknown keys, duplicate names, runs naming a
