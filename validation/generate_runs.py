@@ -48,6 +48,10 @@ SCATTER = {
          "finals_mg": [5.697, 5.585, 5.723, 5.590],
          "what": "run 1 on four 4.5 mm beds (seeds 8-11, dt 2e-7 s; validation/sensitivity/README.md, "
                  "'Scatter'), applied to the h = 5 mm runs at 2500 cph"},
+        {"model": "luding", "runs": [3, 4, 5, 6, 9, 10, 11, 12],
+         "finals_mg": [10.156, 9.978],
+         "what": "run 4 on two 8 mm beds (seed 8, one settled whole, one tiled 2 x 2 from a 4 mm cell; "
+                 "validation/sensitivity/README.md, 'Tiled beds'), applied to the tall-bed runs (h = 10, 12.5 mm)"},
     ],
 }
 
