@@ -9,7 +9,11 @@
 // The unit's Tag provides, besides sqrt (lanes.hpp):
 //   Index                              W uint32 in one GCC vector;
 //   V gather(const double* b, Index i) lane w = b[i[w]];
-//   void scatter(double* b, Index i, V v)  b[i[w]] = v[w] (lanes that repeat an index write equal values).
+//   void scatter(double* b, Index i, V v)  b[i[w]] = v[w] (lanes that repeat an index write equal values);
+// and, optionally, the same moves for records of F consecutive doubles (faster where gathers are slow):
+//   std::array<V, F> load_records<F>(const double* b, Index i)   out[f] lane w = b[i[w] + f];
+//   void store_records<F>(double* b, Index i, const std::array<V, F>& v)   b[i[w] + f] = v[f] lane w.
+// Either way the lanes get the same doubles, so the bits do not depend on which the unit has.
 #pragma once
 #include "dosator/contact/contact_law.hpp"
 #include "dosator/contact/lanes.hpp"
@@ -17,6 +21,7 @@
 
 #include <array>
 #include <bit>
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -30,7 +35,7 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double));
 static_assert(sizeof(ContactHistory) == 5 * sizeof(double));
 static_assert(offsetof(ContactHistory, delta_max) == 3 * sizeof(double));
 static_assert(offsetof(ContactHistory, sliding) == 4 * sizeof(double));
-inline constexpr std::uint32_t history_stride = 5;
+inline constexpr int history_stride = 5;
 
 template <class T>
 using IndexOf = typename T::Target::Index;
@@ -52,36 +57,63 @@ IndexOf<T> load_index(const std::uint32_t* p) {
   return v;
 }
 
+template <class T, int Fields>
+concept HasRecords = requires(const double* b, double* o, IndexOf<T> i, std::array<typename T::Vector, Fields> v) {
+  { T::Target::template load_records<Fields>(b, i) } -> std::same_as<std::array<typename T::Vector, Fields>>;
+  T::Target::template store_records<Fields>(o, i, v);
+};
+
+// Records of Fields doubles at b + i[w], by the unit's record loads where it has them, else one gather per
+// field.
+template <class T, int Fields>
+std::array<typename T::Vector, Fields> load_records(const double* b, const IndexOf<T>& i) {
+  if constexpr (HasRecords<T, Fields>) {
+    return T::Target::template load_records<Fields>(b, i);
+  } else {
+    std::array<typename T::Vector, Fields> out;
+    for (int f = 0; f < Fields; ++f)
+      out[f] = T::Target::gather(b + f, i);
+    return out;
+  }
+}
+
+template <class T, int Fields>
+void store_records(double* b, const IndexOf<T>& i, const std::array<typename T::Vector, Fields>& v) {
+  if constexpr (HasRecords<T, Fields>) {
+    T::Target::template store_records<Fields>(b, i, v);
+  } else {
+    for (int f = 0; f < Fields; ++f)
+      T::Target::scatter(b + f, i, v[f]);
+  }
+}
+
 // The Vec3 array `base` at the particles index3 / 3 (index3 = 3 x particle index).
 template <class T>
 Vec3Of<T> gather3(const Vec3* base, const IndexOf<T>& index3) {
-  const double* b = &base->x;
-  return {T(T::Target::gather(b, index3)), T(T::Target::gather(b + 1, index3)),
-          T(T::Target::gather(b + 2, index3))};
+  const auto r = load_records<T, 3>(&base->x, index3);
+  return {T(r[0]), T(r[1]), T(r[2])};
 }
 
 template <class T>
 ContactHistoryOf<T> gather_history(const ContactHistory* history, const IndexOf<T>& entry5) {
-  const double* b = &history->spring.x;
+  const auto r = load_records<T, history_stride>(&history->spring.x, entry5);
   ContactHistoryOf<T> h;
-  h.spring = gather3<T>(&history->spring, entry5);
-  h.delta_max = T(T::Target::gather(b + 3, entry5));
+  h.spring = {T(r[0]), T(r[1]), T(r[2])};
+  h.delta_max = T(r[3]);
   using Bits = typename T::Bits;
-  const Bits flag = std::bit_cast<Bits>(T::Target::gather(b + 4, entry5)) & (Bits{} + 0xff);
+  const Bits flag = std::bit_cast<Bits>(r[4]) & (Bits{} + 0xff);
   h.sliding.bits = flag != Bits{};
   return h;
 }
 
 template <class T>
 void scatter_history(ContactHistory* history, const IndexOf<T>& entry5, const ContactHistoryOf<T>& h) {
-  double* b = &history->spring.x;
-  T::Target::scatter(b, entry5, h.spring.x.v);
-  T::Target::scatter(b + 1, entry5, h.spring.y.v);
-  T::Target::scatter(b + 2, entry5, h.spring.z.v);
-  T::Target::scatter(b + 3, entry5, h.delta_max.v);
   using Bits = typename T::Bits;
   // sliding = 1 in the low byte, the padding bytes after it zero.
-  T::Target::scatter(b + 4, entry5, std::bit_cast<typename T::Vector>(h.sliding.bits & (Bits{} + 1)));
+  store_records<T, history_stride>(
+      &history->spring.x, entry5,
+      {h.spring.x.v, h.spring.y.v, h.spring.z.v, h.delta_max.v,
+       std::bit_cast<typename T::Vector>(h.sliding.bits & (Bits{} + 1))});
 }
 
 // The contacts k0 .. k0 + W of `c`: the fused loop's body. Lanes with another pair table entry than lane 0
@@ -93,7 +125,7 @@ void evaluate_batch(const PairContacts& c, const PairParticles& p, ContactHistor
   using Index = IndexOf<T>;
   const Index i1 = load_index<T>(c.first + k0), j1 = load_index<T>(c.second + k0);
   const Index i3 = i1 * 3u, j3 = j1 * 3u;
-  const Index e5 = load_index<T>(c.entry + k0) * history_stride;
+  const Index e5 = load_index<T>(c.entry + k0) * static_cast<std::uint32_t>(history_stride);
   const Vec3Of<T> d{load<T>(c.dx + k0), load<T>(c.dy + k0), load<T>(c.dz + k0)};
   const T ri(T::Target::gather(p.radius, i1)), rj(T::Target::gather(p.radius, j1));
   const PairKinematicsOf<T> k = pair_kinematics_of<T>(
