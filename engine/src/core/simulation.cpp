@@ -479,25 +479,35 @@ PairContacts Simulation::compact_touching(std::uint32_t begin, std::uint32_t end
   const auto last = static_cast<std::uint32_t>(list.partner.size() - 1);
   const double range = pair_range_;
   std::size_t touching = 0;
+  // The arrays as local pointers: fewer values for the loop to keep (it spilled its base pointers).
+  const Vec3* const position = p.position.data();
+  const double* const radius = p.radius.data();
+  const std::uint32_t* const partner = list.partner.data();
+  const std::uint32_t* const row_start = list.row_start.data();
+  const ContactHistory* const history = list.history.data();
+  std::uint32_t *const first = scratch.first.data(), *const second = scratch.second.data();
+  std::uint32_t *const entry = scratch.entry.data(), *const pair = scratch.pair.data();
+  std::uint32_t* const separated = scratch.separated.data();
+  double *const dx = scratch.dx.data(), *const dy = scratch.dy.data(), *const dz = scratch.dz.data();
   for (std::uint32_t i = begin; i < end; ++i) {
-    const Vec3 xi = p.position[i];
-    const double ri = p.radius[i];
+    const Vec3 xi = position[i];
+    const double ri = radius[i];
     const auto row_material = static_cast<std::uint32_t>(p.material[i] * m);
-    for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
-      const std::uint32_t j = list.partner[e];
+    for (std::uint32_t e = row_start[i]; e < row_start[i + 1]; ++e) {
+      const std::uint32_t j = partner[e];
       // Software prefetches (the hardware does not follow the list's indirection): the position of a
       // partner some entries ahead, and what the evaluation and the sums read and write of this one.
-      const std::uint32_t ahead = list.partner[e + prefetch_ahead < last ? e + prefetch_ahead : last];
-      __builtin_prefetch(&p.position[ahead]);
-      __builtin_prefetch(&p.radius[ahead]);
-      __builtin_prefetch(&list.history[e + prefetch_ahead < last ? e + prefetch_ahead : last], 1);
+      const std::uint32_t ahead = partner[e + prefetch_ahead < last ? e + prefetch_ahead : last];
+      __builtin_prefetch(&position[ahead]);
+      __builtin_prefetch(&radius[ahead]);
+      __builtin_prefetch(&history[e + prefetch_ahead < last ? e + prefetch_ahead : last], 1);
       __builtin_prefetch(&p.mass[j]);
       __builtin_prefetch(&p.velocity[j]);
       __builtin_prefetch(&p.angular_velocity[j]);
       __builtin_prefetch(&p.force[j], 1);
       __builtin_prefetch(&p.torque[j], 1);
-      const Vec3 d = minimum_image(xi - p.position[j], half, full);
-      const double sum_r = ri + p.radius[j];
+      const Vec3 d = minimum_image(xi - position[j], half, full);
+      const double sum_r = ri + radius[j];
       const double dist2 = dot(d, d);
       bool touches = !(dist2 >= sum_r * sum_r); // the fused loop's test, NaN included
       if constexpr (Ranged) {
@@ -505,14 +515,14 @@ PairContacts Simulation::compact_touching(std::uint32_t begin, std::uint32_t end
         const double reach = sum_r + range;
         touches = !(dist2 >= reach * reach);
       }
-      scratch.first[n] = i;
-      scratch.second[n] = j;
-      scratch.entry[n] = e;
-      if (m > 1) scratch.pair[n] = row_material + p.material[j];
-      scratch.dx[n] = d.x;
-      scratch.dy[n] = d.y;
-      scratch.dz[n] = d.z;
-      scratch.separated[e - first_entry - n] = e; // entries so far minus those kept
+      first[n] = i;
+      second[n] = j;
+      entry[n] = e;
+      if (m > 1) pair[n] = row_material + p.material[j];
+      dx[n] = d.x;
+      dy[n] = d.y;
+      dz[n] = d.z;
+      separated[e - first_entry - n] = e; // entries so far minus those kept
       n += static_cast<std::uint32_t>(touches);
     }
     scratch.row_end[i - begin] = n;
