@@ -68,7 +68,8 @@ void transpose8(__m512d r[8]) {
     t[k] = _mm512_unpacklo_pd(r[k], r[k + 1]);
     t[k + 1] = _mm512_unpackhi_pd(r[k], r[k + 1]);
   }
-  const __m512i low = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), high = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  const __m512i low = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13),
+                high = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
   for (int k = 0; k < 8; k += 4) {
     u[k] = _mm512_permutex2var_pd(t[k], low, t[k + 2]);
     u[k + 1] = _mm512_permutex2var_pd(t[k + 1], low, t[k + 3]);
@@ -84,42 +85,53 @@ void transpose8(__m512d r[8]) {
 template <int Fields>
 void compare_records(std::size_t records) {
   std::vector<double> table(Fields * records + 8);
-  for (std::size_t i = 0; i < table.size(); ++i) table[i] = double(i);
+  for (std::size_t i = 0; i < table.size(); ++i)
+    table[i] = double(i);
   std::vector<std::uint32_t> offset(1 << 16);
   std::uint64_t state = 1;
-  for (auto& o : offset) {  // a fixed linear congruential sequence of record indices
+  for (auto& o : offset) { // a fixed linear congruential sequence of record indices
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;
     o = static_cast<std::uint32_t>((state >> 33) % records) * Fields;
   }
   constexpr long batches = 2'500'000;
   constexpr __mmask8 mask = (1u << Fields) - 1u;
   __m512d sum[Fields];
-  for (auto& v : sum) v = _mm512_setzero_pd();
+  for (auto& v : sum)
+    v = _mm512_setzero_pd();
   const double t0 = thread_seconds();
   for (long b = 0; b < batches; ++b) {
     const std::uint32_t* o = offset.data() + ((b * 8) & 0xffff);
     __m512d r[8];
-    for (int w = 0; w < 8; ++w) r[w] = _mm512_maskz_loadu_pd(mask, table.data() + o[w]);
+    for (int w = 0; w < 8; ++w)
+      r[w] = _mm512_maskz_loadu_pd(mask, table.data() + o[w]);
     transpose8(r);
-    for (int f = 0; f < Fields; ++f) sum[f] = _mm512_add_pd(sum[f], r[f]);
+    for (int f = 0; f < Fields; ++f)
+      sum[f] = _mm512_add_pd(sum[f], r[f]);
   }
   const double t1 = thread_seconds();
   for (long b = 0; b < batches; ++b) {
-    const __m256i o = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(offset.data() + ((b * 8) & 0xffff)));
-    for (int f = 0; f < Fields; ++f) sum[f] = _mm512_add_pd(sum[f], _mm512_i32gather_pd(o, table.data() + f, 8));
+    const __m256i o =
+        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(offset.data() + ((b * 8) & 0xffff)));
+    for (int f = 0; f < Fields; ++f)
+      sum[f] = _mm512_add_pd(sum[f], _mm512_i32gather_pd(o, table.data() + f, 8));
   }
   const double t2 = thread_seconds();
   double sink = 0.0;
-  for (auto& v : sum) sink += _mm512_reduce_add_pd(v);
+  for (auto& v : sum)
+    sink += _mm512_reduce_add_pd(v);
   std::fprintf(stderr, "%s", sink == 12345.678 ? "!" : "");
-  std::printf("  %d fields, %8zu records (%7.2f MB): transposed %6.2f ns, gathered %6.2f ns\n", Fields, records,
-              1e-6 * double(table.size() * sizeof(double)), 1e9 * (t1 - t0) / batches, 1e9 * (t2 - t1) / batches);
+  std::printf("  %d fields, %8zu records (%7.2f MB): transposed %6.2f ns, gathered %6.2f ns\n", Fields,
+              records, 1e-6 * double(table.size() * sizeof(double)), 1e9 * (t1 - t0) / batches,
+              1e9 * (t2 - t1) / batches);
 }
 
 void records() {
-  std::printf("ns per 8 records at random indices (8 masked loads + 8 x 8 transpose, or a gather per field):\n");
-  for (std::size_t n : {512, 100'000, 1'000'000}) compare_records<3>(n);
-  for (std::size_t n : {512, 100'000, 1'000'000}) compare_records<8>(n);
+  std::printf(
+      "ns per 8 records at random indices (8 masked loads + 8 x 8 transpose, or a gather per field):\n");
+  for (std::size_t n : {512, 100'000, 1'000'000})
+    compare_records<3>(n);
+  for (std::size_t n : {512, 100'000, 1'000'000})
+    compare_records<8>(n);
 }
 
 }  // namespace

@@ -116,8 +116,8 @@ void read_runs(const toml::table& root, const fs::path& dir, const std::string& 
   }
 }
 
-// The [[scatter]] entries: a model, the runs, two or more positive masses, a description; a run of a model
-// has one yardstick at most.
+// The [[scatter]] entries: a model, the runs, two or more positive masses not all equal, a description; a
+// run of a model has one yardstick at most.
 void read_scatter(const toml::table& root, const std::string& where, Suite& s) {
   const toml::array* entries = array_of_tables(root, "scatter", where);
   if (!entries) return;
@@ -136,6 +136,9 @@ void read_scatter(const toml::table& root, const std::string& where, Suite& s) {
     if (e.finals_mg.size() < 2) throw InputError(at + ": finals_mg needs two beds or more");
     if (std::any_of(e.finals_mg.begin(), e.finals_mg.end(), [](double m) { return !(m > 0); }))
       throw InputError(at + ": finals_mg must be masses > 0");
+    // Equal masses have no spread: every deviation would read as infinitely many sd (the report divides).
+    if (std::all_of(e.finals_mg.begin(), e.finals_mg.end(), [&](double m) { return m == e.finals_mg[0]; }))
+      throw InputError(at + ": finals_mg are all equal: no spread to read deviations against");
     e.what = r.string("what", true);
     r.finish();
     for (int run : e.runs)

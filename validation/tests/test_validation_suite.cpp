@@ -293,6 +293,7 @@ TEST(Manifest, ScatterEntriesAndTheReadingOfDeviations) {
   const std::string m = "[[scatter]]\nmodel = \"luding\"\nwhat = \"w\"\n";
   expect_error(m + "runs = [1]\nfinals_mg = [5.7]\n", "[[scatter]] #1: finals_mg needs two beds or more");
   expect_error(m + "runs = [1]\nfinals_mg = [5.7, -1]\n", "finals_mg must be masses > 0");
+  expect_error(m + "runs = [1]\nfinals_mg = [5.7, 5.7, 5.7]\n", "finals_mg are all equal: no spread");
   expect_error(m + "runs = [1.5]\nfinals_mg = [5.7, 5.6]\n", "runs must be Table 4 run numbers >= 1");
   expect_error(m + "runs = [1]\nfinals_mg = [5.7, \"x\"]\n", "finals_mg must be an array of finite numbers");
   expect_error(m + "runs = [1]\nfinals_mg = [5.7, 5.6]\nseed = 3\n", "unknown key \"seed\"");

@@ -57,7 +57,8 @@ struct Target {
     }
   }
   static __m256i field_mask(int fields) { // the first min(fields, 4) lanes
-    return _mm256_setr_epi64x(fields > 0 ? -1 : 0, fields > 1 ? -1 : 0, fields > 2 ? -1 : 0, fields > 3 ? -1 : 0);
+    return _mm256_setr_epi64x(fields > 0 ? -1 : 0, fields > 1 ? -1 : 0, fields > 2 ? -1 : 0,
+                              fields > 3 ? -1 : 0);
   }
   // r[a] lane b <-> r[b] lane a: pairs, then halves.
   static void transpose(std::array<Vector, 4>& r) {

@@ -62,14 +62,14 @@ struct Target {
     const __m512i high = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
     std::array<Vector, 8> u;
     for (int k = 0; k < 8; k += 4) {
-      u[k] = _mm512_permutex2var_pd(t[k], low, t[k + 2]);      // a0 b0 c0 d0 a4 b4 c4 d4
+      u[k] = _mm512_permutex2var_pd(t[k], low, t[k + 2]);         // a0 b0 c0 d0 a4 b4 c4 d4
       u[k + 1] = _mm512_permutex2var_pd(t[k + 1], low, t[k + 3]); // a1 b1 c1 d1 a5 b5 c5 d5
-      u[k + 2] = _mm512_permutex2var_pd(t[k], high, t[k + 2]); // a2 b2 c2 d2 a6 b6 c6 d6
+      u[k + 2] = _mm512_permutex2var_pd(t[k], high, t[k + 2]);    // a2 b2 c2 d2 a6 b6 c6 d6
       u[k + 3] = _mm512_permutex2var_pd(t[k + 1], high, t[k + 3]);
     }
-    for (int k = 0; k < 4; ++k) {
-      r[k] = _mm512_mask_shuffle_f64x2(u[k], 0xFF, u[k], u[k + 4], 0x44);     // lanes 0-3 of u[k], then of u[k + 4]
-      r[k + 4] = _mm512_mask_shuffle_f64x2(u[k], 0xFF, u[k], u[k + 4], 0xEE); // lanes 4-7 of each
+    for (int k = 0; k < 4; ++k) { // lanes 0-3 of u[k], then of u[k + 4]; lanes 4-7 of each
+      r[k] = _mm512_mask_shuffle_f64x2(u[k], 0xFF, u[k], u[k + 4], 0x44);
+      r[k + 4] = _mm512_mask_shuffle_f64x2(u[k], 0xFF, u[k], u[k + 4], 0xEE);
     }
   }
 };

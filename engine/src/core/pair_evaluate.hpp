@@ -58,7 +58,8 @@ IndexOf<T> load_index(const std::uint32_t* p) {
 }
 
 template <class T, int Fields>
-concept HasRecords = requires(const double* b, double* o, IndexOf<T> i, std::array<typename T::Vector, Fields> v) {
+concept HasRecords = requires(const double* b, double* o, IndexOf<T> i,
+                              std::array<typename T::Vector, Fields> v) {
   { T::Target::template load_records<Fields>(b, i) } -> std::same_as<std::array<typename T::Vector, Fields>>;
   T::Target::template store_records<Fields>(o, i, v);
 };
@@ -110,10 +111,9 @@ template <class T>
 void scatter_history(ContactHistory* history, const IndexOf<T>& entry5, const ContactHistoryOf<T>& h) {
   using Bits = typename T::Bits;
   // sliding = 1 in the low byte, the padding bytes after it zero.
-  store_records<T, history_stride>(
-      &history->spring.x, entry5,
-      {h.spring.x.v, h.spring.y.v, h.spring.z.v, h.delta_max.v,
-       std::bit_cast<typename T::Vector>(h.sliding.bits & (Bits{} + 1))});
+  store_records<T, history_stride>(&history->spring.x, entry5,
+                                   {h.spring.x.v, h.spring.y.v, h.spring.z.v, h.delta_max.v,
+                                    std::bit_cast<typename T::Vector>(h.sliding.bits & (Bits{} + 1))});
 }
 
 // The contacts k0 .. k0 + W of `c`: the fused loop's body. Lanes with another pair table entry than lane 0
