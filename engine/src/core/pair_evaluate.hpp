@@ -1,8 +1,8 @@
 // The evaluation step of the pair loop (pair_kernels.hpp) as one template over the lane type
 // T = Lanes<V, Tag>, instantiated in the per-instruction-set units pair_sse2.cpp, pair_avx2.cpp and
-// pair_avx512.cpp. Loads W compacted contacts as whole vectors, gathers the particles' data and the
-// histories into lanes, runs the contact law (ContactLaw::evaluate<T>, the code the scalar API runs) and
-// stores forces and histories back.
+// pair_avx512.cpp. Loads W compacted contacts as whole vectors, brings the particles' data and the
+// histories into lanes (gathers, or whole records transposed where the unit has them), runs the contact law
+// (ContactLaw::evaluate<T>, the code the scalar API runs) and stores forces and histories back.
 // Private to dosator_core. A unit compiled for one instruction set must instantiate nothing over double
 // alone: such an inline function could be picked by the linker for the baseline code (see lanes.hpp).
 //
