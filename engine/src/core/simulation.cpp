@@ -495,17 +495,14 @@ PairContacts Simulation::compact_touching(std::uint32_t begin, std::uint32_t end
     const auto row_material = static_cast<std::uint32_t>(p.material[i] * m);
     for (std::uint32_t e = row_start[i]; e < row_start[i + 1]; ++e) {
       const std::uint32_t j = partner[e];
-      // Software prefetches (the hardware does not follow the list's indirection): the position of a
-      // partner some entries ahead, and what the evaluation and the sums read and write of this one.
+      // Software prefetches (the hardware does not follow the list's indirection): the position, radius
+      // and history of a partner some entries ahead. (Prefetching also what the evaluation and the sums
+      // read of this partner paid while the evaluation gathered field by field; since it loads records
+      // whole, dropping them is 1.05x on 1 thread and 1.02-1.05x on 2: bench/RESULTS.md.)
       const std::uint32_t ahead = partner[e + prefetch_ahead < last ? e + prefetch_ahead : last];
       __builtin_prefetch(&position[ahead]);
       __builtin_prefetch(&radius[ahead]);
       __builtin_prefetch(&history[e + prefetch_ahead < last ? e + prefetch_ahead : last], 1);
-      __builtin_prefetch(&p.mass[j]);
-      __builtin_prefetch(&p.velocity[j]);
-      __builtin_prefetch(&p.angular_velocity[j]);
-      __builtin_prefetch(&p.force[j], 1);
-      __builtin_prefetch(&p.torque[j], 1);
       const Vec3 d = minimum_image(xi - position[j], half, full);
       const double sum_r = ri + radius[j];
       const double dist2 = dot(d, d);
