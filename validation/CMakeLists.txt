@@ -25,6 +25,13 @@ if(DOSATOR_PYTHON3)
   set_tests_properties(validation.generated_up_to_date PROPERTIES LABELS validation TIMEOUT 60)
 endif()
 
+# The numbers of the sensitivity studies' table script (sensitivity/tall_bed.py) on traces it writes;
+# Debian's python3 (h5py, numpy from ci/install-deps.sh), as the other script tests.
+add_test(NAME scripts.tall_bed
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_tall_bed.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/scratch/tall_bed)
+set_tests_properties(scripts.tall_bed PROPERTIES LABELS scripts TIMEOUT 60)
+
 # The regression gate (label validation): the 12 Luding runs of the ci suite against the committed
 # references, two jobs. Registered only once references exist (the lead generates them on a quiet machine
 # with `dosator validate --suite ci --update-reference --jobs 2`); until then the label is empty.
