@@ -23,8 +23,8 @@ struct Target {
     _mm512_i32scatter_pd(base, reinterpret_cast<__m256i>(i), v, 8);
   }
   // Records of Fields consecutive doubles at base + i[w]: out[f] lane w = base[i[w] + f]. Eight masked
-  // loads (the lanes past Fields are neither read nor able to fault) and an 8 x 8 transpose: on this CPU
-  // class a third to a half the time of one gather per field (bench/RESULTS.md, "Records loaded whole").
+  // loads (the lanes past Fields are neither read nor able to fault) and an 8 x 8 transpose: faster than
+  // one gather per field on the CPUs measured (bench/RESULTS.md, "Records loaded whole").
   template <int Fields>
   static std::array<Vector, Fields> load_records(const double* base, Index i) {
     static_assert(Fields >= 1 && Fields <= 8);

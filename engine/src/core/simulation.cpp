@@ -497,8 +497,8 @@ PairContacts Simulation::compact_touching(std::uint32_t begin, std::uint32_t end
       const std::uint32_t j = partner[e];
       // Software prefetches (the hardware does not follow the list's indirection): the position, radius
       // and history of a partner some entries ahead. (Prefetching also what the evaluation and the sums
-      // read of this partner paid while the evaluation gathered field by field; since it loads records
-      // whole, dropping them is 1.05x on 1 thread and 1.02-1.05x on 2: bench/RESULTS.md.)
+      // read of this partner paid while the evaluation gathered field by field, and costs since it loads
+      // records whole: bench/RESULTS.md, "The partners' prefetches, again".)
       const std::uint32_t ahead = partner[e + prefetch_ahead < last ? e + prefetch_ahead : last];
       __builtin_prefetch(&position[ahead]);
       __builtin_prefetch(&radius[ahead]);
