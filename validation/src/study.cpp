@@ -260,7 +260,11 @@ int run_sweep_study(const StudyOptions& o) {
     fs::create_directories(t.log.parent_path());
   }
   std::fflush(stdout);
-  if (!run_tasks(pl.tasks, o.jobs)) {
+  const bool completed = run_tasks(pl.tasks, o.jobs);
+  // The points that finished are stored whether or not the others did: a campaign stopped with SIGINT at
+  // the end of a session on a machine that keeps nothing loses only what was still computing.
+  store_finished(s, pl);
+  if (!completed) {
     std::printf(
         "dosator study: interrupted; rerun the same command to continue (finished points are reused)\n");
     return 130;
@@ -271,7 +275,6 @@ int run_sweep_study(const StudyOptions& o) {
                 (x.work / "logs").c_str());
     return 1;
   }
-  store_finished(s, pl);
   report(s, pl, x, o);
   std::printf("dosator study: report in %s\n", (x.report / "README.md").c_str());
   return 0;

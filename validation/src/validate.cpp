@@ -306,6 +306,9 @@ int run_validation(const ValidateOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const bool completed = run_tasks(tasks, o.jobs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // The runs that finished are stored whether or not the others did (a campaign stopped with SIGINT keeps
+  // what it finished on a machine that keeps nothing).
+  store_finished(suite, runs, tasks);
   if (!completed) {
     std::printf(
         "dosator validate: interrupted after %.0f s; rerun the same command (with --reuse) to continue\n",
@@ -313,7 +316,6 @@ int run_validation(const ValidateOptions& o) {
     return 130;
   }
   int failures = count_failed(tasks);
-  store_finished(suite, runs, tasks);
   print_beds(suite, tasks, s);
   if (!suite.reference_dir.empty()) failures += check_references(suite, tasks, o, s.tolerance);
   if ((o.write_report || suite.reference_dir.empty()) && !o.update_reference)

@@ -12,7 +12,8 @@
 #     (its machine speed) makes only that point stale;
 #  d. a changed bed file makes them stale too (the stored trace's bed_config, not its config, differs);
 #  e. a store that cannot be written (a regular file where its folder should be) does not fail the finished
-#     study: a warning names the point, the store and the reason (exit 0).
+#     study: a warning names the point, the store and the reason (exit 0);
+#  f. a study interrupted (SIGINT) after its first point stores that point, not the interrupted one (exit 130).
 # Usage: study_store.sh DOSATOR VALIDATION_DIR WORK
 set -uo pipefail
 dosator=$1
@@ -87,4 +88,24 @@ grep -q "^settling_velocity = 0.7$" "$top/bed_luding_h5.toml" || fail "test set-
 plan=$("$dosator" "${args[@]}" --work "$top/work4" --dry-run) || fail "the dry run on a changed bed failed"
 grep -q "(2 to compute, 0 reused, 0 in the trace store), 1 bed(s);" <<<"$plan" || fail "a trace on a stale bed was taken: $plan"
 grep -q " bed .*bed_luding_h5.toml" <<<"$plan" || fail "the changed bed is not planned: $plan"
-echo "study_store: stored byte for byte, a new work folder computes nothing and reports the same, stale run, override and bed replanned, an unwritable store warned about"
+# f. an interrupted study stores the points that finished: the second point at 500 cph runs ~20 x as long as
+#    the first; SIGINT once the first is done
+rm -rf "$top/store"
+cp "$vdir/runs/ci/bed_luding_h5.toml" "$top/"
+study store 500.0
+"$dosator" "${args[@]}" --work "$top/work5" >"$top/interrupted.log" 2>&1 &
+pid=$!
+for _ in $(seq 600); do
+  grep -q "done  x_6e-04" "$top/interrupted.log" && break
+  kill -0 $pid 2>/dev/null || break
+  sleep 0.1
+done
+grep -q "done  x_6e-04" "$top/interrupted.log" || { kill $pid 2>/dev/null; fail "interrupt: the first point did not finish: $(tail -5 "$top/interrupted.log")"; }
+kill -INT $pid
+wait $pid
+rc=$?
+[[ $rc -eq 130 ]] || fail "interrupt: exit $rc, expected 130 (the second point may have finished first): $(tail -5 "$top/interrupted.log")"
+grep -q "^stored $top/store/x_6e-04.h5$" "$top/interrupted.log" || fail "interrupt: the finished point was not stored: $(tail -5 "$top/interrupted.log")"
+cmp -s "$top/work5/traces/x_6e-04.h5" "$top/store/x_6e-04.h5" || fail "interrupt: the stored trace differs from the computed one"
+[[ -e $top/store/x_0.001.h5 ]] && fail "interrupt: the interrupted point was stored"
+echo "study_store: stored byte for byte, a new work folder computes nothing and reports the same, stale run, override and bed replanned, an unwritable store warned about, an interrupted study stores what finished"

@@ -10,7 +10,8 @@
 #  4. with the run file restored it stands for the run again, and no longer with a changed bed file (the
 #     stored trace's bed_config differs): bed and dose planned again;
 #  5. a manifest with both a reference and a store is refused (exit 2, naming both keys);
-#  6. a store that cannot be written does not fail the finished run: a warning names it (exit 0).
+#  6. a store that cannot be written does not fail the finished run: a warning names it (exit 0);
+#  7. a validate interrupted (SIGINT) after its first run stores that run, not the interrupted one (exit 130).
 # Usage: trace_store.sh DOSATOR VALIDATION_DIR WORK
 set -uo pipefail
 dosator=$1
@@ -97,4 +98,24 @@ rc=$?
 [[ $rc -eq 0 ]] || fail "unwritable store: exit $rc, expected 0: $(tail -5 "$top/unwritable.log")"
 grep -q "^warning: run01_luding not stored in $top/storefile: " "$top/unwritable.log" ||
   fail "unwritable store: no warning: $(tail -5 "$top/unwritable.log")"
-echo "trace_store: stored, reported from the store on a new work folder, stale traces (run and bed) replanned, reference + store refused, an unwritable store warned about"
+# 7. an interrupted validate stores the runs that finished: ci run 2 (500 cph, five times run 1's steps)
+#    after run 1 (its estimate in the manifest made small: the larger estimate runs first); SIGINT once run 1
+#    is done
+cp "$vdir/runs/ci/run02_luding.toml" "$top/"
+manifest $'store = "store7"\n[[run]]\nname = "run02_luding"\ntable4_run = 2\nmodel = "luding"\nbed = "bed_luding_h5"\nconfig = "run02_luding.toml"\nestimated_particles = 532\nestimated_steps = 1000'
+"$dosator" "${args[@]}" --work "$top/work7" >"$top/interrupted.log" 2>&1 &
+pid=$!
+for _ in $(seq 1200); do
+  grep -q "done  run01_luding" "$top/interrupted.log" && break
+  kill -0 $pid 2>/dev/null || break
+  sleep 0.1
+done
+grep -q "done  run01_luding" "$top/interrupted.log" || { kill $pid 2>/dev/null; fail "interrupt: run 1 did not finish: $(tail -5 "$top/interrupted.log")"; }
+kill -INT $pid
+wait $pid
+rc=$?
+[[ $rc -eq 130 ]] || fail "interrupt: exit $rc, expected 130 (run 2 may have finished first): $(tail -5 "$top/interrupted.log")"
+grep -q "^stored $top/store7/run01_luding.h5" "$top/interrupted.log" || fail "interrupt: the finished run was not stored: $(tail -5 "$top/interrupted.log")"
+cmp -s "$top/work7/traces/run01_luding.h5" "$top/store7/run01_luding.h5" || fail "interrupt: the stored trace differs from the computed one"
+[[ -e $top/store7/run02_luding.h5 ]] && fail "interrupt: the interrupted run was stored"
+echo "trace_store: stored, reported from the store on a new work folder, stale traces (run and bed) replanned, reference + store refused, an unwritable store warned about, an interrupted validate stores what finished"
