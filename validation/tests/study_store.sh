@@ -22,6 +22,8 @@ top=$3
 rm -rf "$top"
 mkdir -p "$top"
 fail() { echo "study_store: $*" >&2; exit 1; }
+# shellcheck source=validation/tests/interrupt_after.sh
+source "$(dirname "${BASH_SOURCE[0]}")/interrupt_after.sh"
 cp "$vdir/runs/ci/bed_luding_h5.toml" "$vdir/runs/ci/run01_luding.toml" "$top/"
 study() { # store, the second point's machine speed
   cat >"$top/study.toml" <<TOML
@@ -93,17 +95,9 @@ grep -q " bed .*bed_luding_h5.toml" <<<"$plan" || fail "the changed bed is not p
 rm -rf "$top/store"
 cp "$vdir/runs/ci/bed_luding_h5.toml" "$top/"
 study store 500.0
-"$dosator" "${args[@]}" --work "$top/work5" >"$top/interrupted.log" 2>&1 &
-pid=$!
-for _ in $(seq 600); do
-  grep -q "done  x_6e-04" "$top/interrupted.log" && break
-  kill -0 $pid 2>/dev/null || break
-  sleep 0.1
-done
-grep -q "done  x_6e-04" "$top/interrupted.log" || { kill $pid 2>/dev/null; fail "interrupt: the first point did not finish: $(tail -5 "$top/interrupted.log")"; }
-kill -INT $pid
-wait $pid
+interrupt_after "done  x_6e-04" "$top/interrupted.log" "$dosator" "${args[@]}" --work "$top/work5"
 rc=$?
+[[ $rc -eq 99 ]] && fail "interrupt: the first point did not finish: $(tail -5 "$top/interrupted.log")"
 [[ $rc -eq 130 ]] || fail "interrupt: exit $rc, expected 130 (the second point may have finished first): $(tail -5 "$top/interrupted.log")"
 grep -q "^stored $top/store/x_6e-04.h5$" "$top/interrupted.log" || fail "interrupt: the finished point was not stored: $(tail -5 "$top/interrupted.log")"
 cmp -s "$top/work5/traces/x_6e-04.h5" "$top/store/x_6e-04.h5" || fail "interrupt: the stored trace differs from the computed one"

@@ -20,6 +20,8 @@ top=$3
 rm -rf "$top"
 mkdir -p "$top"
 fail() { echo "trace_store: $*" >&2; exit 1; }
+# shellcheck source=validation/tests/interrupt_after.sh
+source "$(dirname "${BASH_SOURCE[0]}")/interrupt_after.sh"
 cp "$vdir/runs/ci/bed_luding_h5.toml" "$vdir/runs/ci/run01_luding.toml" "$top/"
 manifest() { # extra lines
   cat >"$top/suite.toml" <<TOML
@@ -103,17 +105,9 @@ grep -q "^warning: run01_luding not stored in $top/storefile: " "$top/unwritable
 #    is done
 cp "$vdir/runs/ci/run02_luding.toml" "$top/"
 manifest $'store = "store7"\n[[run]]\nname = "run02_luding"\ntable4_run = 2\nmodel = "luding"\nbed = "bed_luding_h5"\nconfig = "run02_luding.toml"\nestimated_particles = 532\nestimated_steps = 1000'
-"$dosator" "${args[@]}" --work "$top/work7" >"$top/interrupted.log" 2>&1 &
-pid=$!
-for _ in $(seq 1200); do
-  grep -q "done  run01_luding" "$top/interrupted.log" && break
-  kill -0 $pid 2>/dev/null || break
-  sleep 0.1
-done
-grep -q "done  run01_luding" "$top/interrupted.log" || { kill $pid 2>/dev/null; fail "interrupt: run 1 did not finish: $(tail -5 "$top/interrupted.log")"; }
-kill -INT $pid
-wait $pid
+interrupt_after "done  run01_luding" "$top/interrupted.log" "$dosator" "${args[@]}" --work "$top/work7"
 rc=$?
+[[ $rc -eq 99 ]] && fail "interrupt: run 1 did not finish: $(tail -5 "$top/interrupted.log")"
 [[ $rc -eq 130 ]] || fail "interrupt: exit $rc, expected 130 (run 2 may have finished first): $(tail -5 "$top/interrupted.log")"
 grep -q "^stored $top/store7/run01_luding.h5" "$top/interrupted.log" || fail "interrupt: the finished run was not stored: $(tail -5 "$top/interrupted.log")"
 cmp -s "$top/work7/traces/run01_luding.h5" "$top/store7/run01_luding.h5" || fail "interrupt: the stored trace differs from the computed one"
