@@ -52,12 +52,14 @@ inline std::vector<Material> cohesive_materials(SlipVariant variant = SlipVarian
 // Adds the spheres of `packing` to `sim`: material 1 (1800 kg/m3) with probability 0.3, else material 0
 // (1539 kg/m3), each velocity component uniform in [-1, 1] m/s and each spin component in [-1e4, 1e4]
 // rad/s. Seeded (11): every call adds the same particles.
-inline void add_moving_particles(Simulation& sim, const Particles& packing) {
+// only_material >= 0: every particle of that material (the same draws otherwise).
+inline void add_moving_particles(Simulation& sim, const Particles& packing, int only_material = -1) {
   Random rng(11);
   auto r = [&] { return 2.0 * rng.uniform() - 1.0; };
   Particles& p = sim.particles();
   for (std::size_t k = 0; k < packing.size(); ++k) {
-    const auto m = static_cast<std::uint16_t>(rng.uniform() < 0.3 ? 1 : 0);
+    auto m = static_cast<std::uint16_t>(rng.uniform() < 0.3 ? 1 : 0);
+    if (only_material >= 0) m = static_cast<std::uint16_t>(only_material);
     p.add(packing.position[k], packing.radius[k], m == 1 ? 1800.0 : 1539.0, m, {r(), r(), r()},
           {1e4 * r(), 1e4 * r(), 1e4 * r()});
   }

@@ -43,8 +43,9 @@ std::vector<Material> materials(SlipVariant variant, double range = 0.0) {
 // A dense random packing of 3,000 spheres (thesis PSD) in a periodic box, random materials, velocities
 // of ~1 m/s and spins of ~1e4 rad/s: contacts load, unload, slide and separate within a few hundred steps,
 // and the list is rebuilt several times.
+// only_material >= 0: every particle of that material (one pair table entry: the path's own compactor).
 std::unique_ptr<Simulation> packed(ContactModelKind model, SlipVariant variant, PairPath path,
-                                   double range = 0.0) {
+                                   double range = 0.0, int only_material = -1) {
   static Box box;
   static const Particles packing = dense_random_packing(3000, thesis_size_distribution(), 0.6, 7, box);
   SimulationSettings s;
@@ -53,7 +54,7 @@ std::unique_ptr<Simulation> packed(ContactModelKind model, SlipVariant variant, 
   s.gravity = {0, 0, 0};
   auto sim = std::make_unique<Simulation>(box, s, materials(variant, range));
   sim->set_pair_path(path);
-  test::add_moving_particles(*sim, packing);
+  test::add_moving_particles(*sim, packing, only_material);
   sim->prepare();
   return sim;
 }
@@ -105,9 +106,10 @@ void count_branches(const Simulation& sim, Branches& b) {
     }
 }
 
-void expect_same_run(ContactModelKind model, SlipVariant variant, PairPath path, double range = 0.0) {
-  auto scalar = packed(model, variant, PairPath::scalar, range);
-  auto simd = packed(model, variant, path, range);
+void expect_same_run(ContactModelKind model, SlipVariant variant, PairPath path, double range = 0.0,
+                     int only_material = -1) {
+  auto scalar = packed(model, variant, PairPath::scalar, range, only_material);
+  auto simd = packed(model, variant, path, range, only_material);
   ASSERT_EQ(scalar->pair_loop().path, PairPath::scalar);
   ASSERT_EQ(simd->pair_loop().path, path);
   const std::string what = std::string(to_string(model)) + " on " + simd->pair_loop().description();
@@ -190,6 +192,16 @@ TEST(SimdPairLoop, HertzCohesionRangeIsBitwiseTheScalarLoop) {
   if (simd_paths().empty()) GTEST_SKIP() << "this build and CPU have no SIMD pair loop";
   for (PairPath path : simd_paths())
     expect_same_run(ContactModelKind::hertz, SlipVariant::liggghts, path, 2e-6);
+}
+
+// A bed of one particle material, the second of two (so its pair table entry is not the first): the
+// path's own compactor (AVX-512) runs, and the evaluators read the table from that entry.
+TEST(SimdPairLoop, OneMaterialIsBitwiseTheScalarLoop) {
+  if (simd_paths().empty()) GTEST_SKIP() << "this build and CPU have no SIMD pair loop";
+  for (PairPath path : simd_paths()) {
+    expect_same_run(ContactModelKind::luding, SlipVariant::liggghts, path, 0.0, 1);
+    expect_same_run(ContactModelKind::hertz, SlipVariant::liggghts, path, 2e-6, 1);
+  }
 }
 
 // The path falls back to what the CPU runs, and DOSATOR_SIMD names a path or is rejected by name.

@@ -9,15 +9,15 @@
 namespace dosator {
 
 // The per-instruction-set units (compiled with their own -m flags, engine/CMakeLists.txt); each returns
-// pair_detail::lane_evaluators<its lane type>().
+// pair_detail::lane_evaluators<its lane type>() and its compactor, if it has one.
 #ifdef DOSATOR_PAIR_SSE2
-std::array<PairEvaluator, ContactLaws::size> pair_evaluators_sse2();
+PairUnit pair_evaluators_sse2();
 #endif
 #ifdef DOSATOR_PAIR_AVX2
-std::array<PairEvaluator, ContactLaws::size> pair_evaluators_avx2();
+PairUnit pair_evaluators_avx2();
 #endif
 #ifdef DOSATOR_PAIR_AVX512
-std::array<PairEvaluator, ContactLaws::size> pair_evaluators_avx512();
+PairUnit pair_evaluators_avx512();
 #endif
 
 namespace {
@@ -43,7 +43,7 @@ bool cpu_runs(PairPath path) {
   }
 }
 
-std::array<PairEvaluator, ContactLaws::size> evaluators(PairPath path) {
+PairUnit unit(PairPath path) {
   switch (path) {
 #ifdef DOSATOR_PAIR_SSE2
   case PairPath::sse2:
@@ -92,7 +92,9 @@ PairKernels pair_kernels(PairPath path) {
   PairKernels k;
   k.path = chosen;
   k.lanes = lanes_of(chosen);
-  k.evaluate = evaluators(chosen);
+  const PairUnit u = unit(chosen);
+  k.evaluate = u.evaluate;
+  k.compact = u.compact;
   return k;
 }
 
@@ -124,13 +126,19 @@ PairPath pair_path_from_environment() {
 
 PairContacts PairScratch::reserve(std::size_t n) {
   const std::size_t room = n + pair_padding;
-  for (auto* v : {&first, &second, &entry, &pair, &separated})
+  for (auto* v : {&first, &second, &entry, &pair, &separated, &row_of_entry, &kept_before})
     if (v->size() < room) v->resize(room);
   for (auto* v : {&dx, &dy, &dz, &fx, &fy, &fz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz})
     if (v->size() < room) v->resize(room);
   return {0,          0,          first.data(), second.data(), entry.data(), pair.data(),
           dx.data(),  dy.data(),  dz.data(),    fx.data(),     fy.data(),    fz.data(),
           tix.data(), tiy.data(), tiz.data(),   tjx.data(),    tjy.data(),   tjz.data()};
+}
+
+CompactArrays PairScratch::compact_arrays() {
+  return {first.data(),     second.data(),       entry.data(),       pair.data(), row_end.data(),
+          separated.data(), row_of_entry.data(), kept_before.data(), dx.data(),   dy.data(),
+          dz.data()};
 }
 
 } // namespace dosator

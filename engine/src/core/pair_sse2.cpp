@@ -22,8 +22,8 @@ struct Target {
 using Lane = Lanes<Vector, Target>;
 } // namespace
 
-std::array<PairEvaluator, ContactLaws::size> pair_evaluators_sse2() {
-  return pair_detail::lane_evaluators<Lane>();
+PairUnit pair_evaluators_sse2() {
+  return {pair_detail::lane_evaluators<Lane>(), nullptr};
 }
 
 } // namespace dosator

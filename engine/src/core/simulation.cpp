@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <omp.h>
 #include <sstream>
 
@@ -131,9 +132,20 @@ void Simulation::prepare() {
 void Simulation::rebuild() {
   rebuild_neighbour_list(particles_, box_, settings_.skin, list_, new_to_old_, pair_range_);
   pair_gather_.current = false;
+  find_uniform_pair();
   for (auto& h : wall_history_)
     h.gather(new_to_old_);
   refresh_wall_masks();
+}
+
+// A bed of one particle material (the walls may have others) uses one pair table entry: the SIMD path then
+// reads no per-contact index (compact). The particles change only with a rebuild or a restore.
+void Simulation::find_uniform_pair() {
+  const std::vector<std::uint16_t>& material = particles_.material;
+  const bool one =
+      std::adjacent_find(material.begin(), material.end(), std::not_equal_to<>()) == material.end();
+  uniform_pair_ = one && !material.empty() ? material[0] * static_cast<std::uint32_t>(materials_.size() + 1)
+                                           : no_uniform_pair;
 }
 
 void Simulation::refresh_wall_masks() {
@@ -225,16 +237,18 @@ void Simulation::compute_forces(double spring_dt) {
   visit_contact_model(settings_.model, [&]<class Model>(LawTag<Model>) {
     const PairTable<Model>& table = std::get<PairTable<Model>>(pair_tables_);
     const PairEvaluator evaluate = pair_kernels_.evaluate[ContactLaws::index_of<Model>];
+    // The SIMD path's table: from the one entry every pair uses, where there is one (compact).
+    const auto* pair_table = table.particles.data() + (uniform_pair_ == no_uniform_pair ? 0 : uniform_pair_);
     if (gather) {
       if (evaluate == nullptr)
         pair_forces_fused_gather<LawOf<Model>>(table.particles, spring_dt);
       else
-        pair_forces_gather(table.particles.data(), evaluate, spring_dt);
+        pair_forces_gather(pair_table, evaluate, spring_dt);
       pair_gather_.sum_into(p, drag);
     } else if (evaluate == nullptr) {
       pair_forces_fused<LawOf<Model>>(table.particles, spring_dt);
     } else {
-      pair_forces(table.particles.data(), evaluate, spring_dt);
+      pair_forces(pair_table, evaluate, spring_dt);
     }
     wall_forces<LawOf<Model>>(table.walls, spring_dt);
   });
@@ -460,84 +474,38 @@ void Simulation::store_gather_rows(std::uint32_t begin, std::uint32_t end, const
   block.count += static_cast<std::uint32_t>(contacts.count);
 }
 
-// The touching entries of rows begin .. end in list order, branch-free: every entry is written at the
-// next position and kept by advancing the count; separated entries are collected and their history
-// dropped afterwards. The padding repeats the last contact (pair_kernels.hpp). Ranged: the entries within
-// pair_range_ of touching are kept too, and the result's `touching` counts the touching ones alone
-// (otherwise it is the count kept).
-template <bool Ranged>
-PairContacts Simulation::compact_touching(std::uint32_t begin, std::uint32_t end, const Vec3& half,
-                                          const Vec3& full, PairScratch& scratch) {
+// Pass (1) over rows begin .. end (pair_kernels.hpp): the path's compactor where every pair uses one pair
+// table entry (the table pair_forces gets then begins there), else the scalar one with each contact's
+// entry; the separated pairs' histories are dropped and the padding repeats the last contact.
+PairContacts Simulation::compact(std::uint32_t begin, std::uint32_t end, const Vec3& half, const Vec3& full,
+                                 PairScratch& scratch) {
   const Particles& p = particles_;
   NeighbourList& list = list_;
   const std::size_t m = materials_.size();
   PairContacts c = scratch.reserve(list.row_start[end] - list.row_start[begin]);
   if (scratch.row_end.size() < end - begin) scratch.row_end.resize(end - begin);
-  std::uint32_t n = 0;
-  const std::uint32_t first_entry = list.row_start[begin];
-  constexpr std::uint32_t prefetch_ahead = 16;
-  const auto last = static_cast<std::uint32_t>(list.partner.size() - 1);
-  const double range = pair_range_;
-  std::size_t touching = 0;
-  // The arrays as local pointers: fewer values for the loop to keep (it spilled its base pointers).
-  const Vec3* const position = p.position.data();
-  const double* const radius = p.radius.data();
-  const std::uint32_t* const partner = list.partner.data();
-  const std::uint32_t* const row_start = list.row_start.data();
-  const ContactHistory* const history = list.history.data();
-  std::uint32_t *const first = scratch.first.data(), *const second = scratch.second.data();
-  std::uint32_t *const entry = scratch.entry.data(), *const pair = scratch.pair.data();
-  std::uint32_t* const separated = scratch.separated.data();
-  double *const dx = scratch.dx.data(), *const dy = scratch.dy.data(), *const dz = scratch.dz.data();
-  for (std::uint32_t i = begin; i < end; ++i) {
-    const Vec3 xi = position[i];
-    const double ri = radius[i];
-    const auto row_material = static_cast<std::uint32_t>(p.material[i] * m);
-    for (std::uint32_t e = row_start[i]; e < row_start[i + 1]; ++e) {
-      const std::uint32_t j = partner[e];
-      // Software prefetches (the hardware does not follow the list's indirection): the position, radius
-      // and history of a partner some entries ahead. (Prefetching also what the evaluation and the sums
-      // read of this partner paid while the evaluation gathered field by field, and costs since it loads
-      // records whole: bench/RESULTS.md, "The partners' prefetches, again".)
-      const std::uint32_t ahead = partner[e + prefetch_ahead < last ? e + prefetch_ahead : last];
-      __builtin_prefetch(&position[ahead]);
-      __builtin_prefetch(&radius[ahead]);
-      __builtin_prefetch(&history[e + prefetch_ahead < last ? e + prefetch_ahead : last], 1);
-      const Vec3 d = minimum_image(xi - position[j], half, full);
-      const double sum_r = ri + radius[j];
-      const double dist2 = dot(d, d);
-      bool touches = !(dist2 >= sum_r * sum_r); // the fused loop's test, NaN included
-      if constexpr (Ranged) {
-        touching += static_cast<std::size_t>(touches);
-        const double reach = sum_r + range;
-        touches = !(dist2 >= reach * reach);
-      }
-      first[n] = i;
-      second[n] = j;
-      entry[n] = e;
-      if (m > 1) pair[n] = row_material + p.material[j];
-      dx[n] = d.x;
-      dy[n] = d.y;
-      dz[n] = d.z;
-      separated[e - first_entry - n] = e; // entries so far minus those kept
-      n += static_cast<std::uint32_t>(touches);
-    }
-    scratch.row_end[i - begin] = n;
-  }
-  const std::uint32_t apart = list.row_start[end] - first_entry - n;
-  for (std::uint32_t a = 0; a < apart; ++a)
+  const bool one_entry = m == 1 || uniform_pair_ != no_uniform_pair;
+  const PairCompactInput in{p.position.data(),
+                            p.radius.data(),
+                            p.material.data(),
+                            one_entry ? 1 : m,
+                            list.partner.data(),
+                            list.row_start.data(),
+                            list.history.data(),
+                            static_cast<std::uint32_t>(list.partner.size() - 1),
+                            half,
+                            full,
+                            pair_range_};
+  const PairCompactor compactor =
+      one_entry && pair_kernels_.compact != nullptr ? pair_kernels_.compact : &compact_rows_scalar;
+  const PairCompaction r = compactor(in, begin, end, scratch.compact_arrays());
+  for (std::uint32_t a = 0; a < r.apart; ++a)
     list.history[scratch.separated[a]] = ContactHistory{}; // the pair separated: history is dropped
-  pad_contacts(scratch, n);
-  c.count = n;
-  c.touching = Ranged ? touching : n;
-  if (m == 1) c.pair = nullptr; // every contact uses the pair table's one entry
+  pad_contacts(scratch, r.kept);
+  c.count = r.kept;
+  c.touching = r.touching;
+  if (one_entry) c.pair = nullptr; // every contact uses the table's first entry
   return c;
-}
-
-PairContacts Simulation::compact(std::uint32_t begin, std::uint32_t end, const Vec3& half, const Vec3& full,
-                                 PairScratch& scratch) {
-  return pair_range_ > 0.0 ? compact_touching<true>(begin, end, half, full, scratch)
-                           : compact_touching<false>(begin, end, half, full, scratch);
 }
 
 void Simulation::pad_contacts(PairScratch& scratch, std::size_t n) {
@@ -708,6 +676,7 @@ void Simulation::restore(State s) {
   particles_ = std::move(s.particles);
   list_ = std::move(s.list);
   pair_gather_.current = false;
+  find_uniform_pair();
   restore_wall_history(s.wall_history);
   std::vector<SlotHistories>().swap(s.wall_history);
   time_ = s.time;

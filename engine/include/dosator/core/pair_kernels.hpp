@@ -50,8 +50,63 @@ struct PairParticles {
 using PairEvaluator = void (*)(const PairContacts& contacts, const PairParticles& particles,
                                ContactHistory* history, const void* table, double dt);
 
+// What pass (1) writes, as plain pointers into a PairScratch (the per-instruction-set units use no
+// std::vector: nothing of theirs may be an inline function the baseline code could link, lanes.hpp).
+struct CompactArrays {
+  std::uint32_t *first, *second, *entry, *pair, *row_end, *separated, *row_of_entry, *kept_before;
+  double *dx, *dy, *dz;
+};
+
+// Per-thread buffers of the three passes, reused from step to step; one cache line or more each, so that
+// no two threads' buffers share a line.
+struct alignas(64) PairScratch {
+  std::vector<std::uint32_t> first, second, entry, pair, row_end, separated;
+  std::vector<std::uint32_t> row_of_entry, kept_before; // a compactor's own (pair_avx512.cpp)
+  std::vector<double> dx, dy, dz, fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz;
+  // Room for n contacts and their padding; returns the view of the arrays (count 0).
+  PairContacts reserve(std::size_t n);
+  CompactArrays compact_arrays(); // the compaction's arrays (valid until the next reserve)
+};
+
+// What pass (1), the compaction, reads: the particles, the neighbour list (rows of partners) and the box.
+struct PairCompactInput {
+  const Vec3* position = nullptr;
+  const double* radius = nullptr;
+  const std::uint16_t* material = nullptr; // read only when materials > 1
+  std::size_t materials = 1;
+  const std::uint32_t* partner = nullptr;
+  const std::uint32_t* row_start = nullptr;
+  const ContactHistory* history = nullptr; // prefetched, not read
+  std::uint32_t last_entry = 0;            // the list's last entry (prefetches stay inside the list)
+  Vec3 half, full;                         // minimum_image (box.hpp)
+  double range = 0.0; // reach beyond touching (cohesion, law_traits.hpp); 0: touching pairs alone
+};
+
+// Pass (1) over rows begin .. end into a PairScratch's arrays: the kept entries in list order in first,
+// second, entry, pair (materials > 1), dx, dy, dz; the running kept count after each row in row_end; the
+// entries not kept, in list order, in separated. The arrays need room for the rows' entries plus pair_padding
+// (a compactor may write whole vectors past what it keeps).
+struct PairCompaction {
+  std::uint32_t kept = 0;   // entries kept: touching, or within range of touching (range > 0)
+  std::uint32_t apart = 0;  // entries not kept (their pairs separated: the caller drops their history)
+  std::size_t touching = 0; // of the kept, those touching
+};
+using PairCompactor = PairCompaction (*)(const PairCompactInput& in, std::uint32_t begin, std::uint32_t end,
+                                         const CompactArrays& out);
+
+// The compaction one entry at a time (pair_compact.cpp): the reference every compactor gives the bits of,
+// and the one used where a path has none of its own or the bed has several materials.
+PairCompaction compact_rows_scalar(const PairCompactInput& in, std::uint32_t begin, std::uint32_t end,
+                                   const CompactArrays& out);
+
 // The instruction sets of the evaluation step. `best` = the widest this CPU runs.
 enum class PairPath { scalar, sse2, avx2, avx512, best };
+
+// What a per-instruction-set unit provides (its one entry point, pair_kernels.cpp).
+struct PairUnit {
+  std::array<PairEvaluator, ContactLaws::size> evaluate{};
+  PairCompactor compact = nullptr;
+};
 
 struct PairKernels {
   PairPath path = PairPath::scalar;
@@ -59,6 +114,9 @@ struct PairKernels {
   // Per law, in ContactLaws order; nullptr: the law runs the fused scalar loop (the scalar path, and a law
   // whose normal sub-model is not a lane template on a SIMD path).
   std::array<PairEvaluator, ContactLaws::size> evaluate{};
+  // The path's own compaction for one-material beds; nullptr: compact_rows_scalar. (AVX-512's compress
+  // instructions keep a row's touching entries in one step; the narrower paths have no such instruction.)
+  PairCompactor compact = nullptr;
   std::string description() const; // e.g. "AVX-512, 8 lanes"
 };
 
@@ -70,14 +128,5 @@ std::vector<PairPath> available_pair_paths();
 // The path DOSATOR_SIMD asks for: unset, "on" or "auto" = best; "off" or "scalar"; "sse2", "avx2",
 // "avx512". InputError naming the variable and its value otherwise.
 PairPath pair_path_from_environment();
-
-// Per-thread buffers of the three passes, reused from step to step; one cache line or more each, so that
-// no two threads' buffers share a line.
-struct alignas(64) PairScratch {
-  std::vector<std::uint32_t> first, second, entry, pair, row_end, separated;
-  std::vector<double> dx, dy, dz, fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz;
-  // Room for n contacts and their padding; returns the view of the arrays (count 0).
-  PairContacts reserve(std::size_t n);
-};
 
 } // namespace dosator

@@ -131,10 +131,7 @@ private:
   // The SIMD path. table: the law's pair table (const Law::Parameters*); evaluate: the law's evaluator
   // (pair_kernels.hpp). The three passes over rows begin .. end:
   void pair_forces(const void* table, PairEvaluator evaluate, double dt);
-  template <bool Ranged>
-  PairContacts compact_touching(std::uint32_t begin, std::uint32_t end, const Vec3& half, const Vec3& full,
-                                PairScratch& scratch);
-  // compact_touching for this run's reach (ranged when pair_range_ > 0).
+  // Pass (1) for this run's reach (ranged when pair_range_ > 0) and materials.
   PairContacts compact(std::uint32_t begin, std::uint32_t end, const Vec3& half, const Vec3& full,
                        PairScratch& scratch);
   static void pad_contacts(PairScratch& scratch, std::size_t n);
@@ -188,6 +185,11 @@ private:
   void mix_pair_tables();
   std::vector<std::uint32_t> new_to_old_;
   PairKernels pair_kernels_ = pair_kernels(pair_path_from_environment());
+  // The particle pair table index (m_i * M + m_j) of every pair when all particles have one material (set
+  // at rebuild), else no_uniform_pair.
+  static constexpr std::uint32_t no_uniform_pair = 0xFFFFFFFFu;
+  std::uint32_t uniform_pair_ = no_uniform_pair;
+  void find_uniform_pair();
   std::vector<PairScratch> pair_scratch_; // one per OpenMP thread
   SlabPipeline slab_pipeline_;            // the slab schedule's loop (core/slab_pipeline.hpp)
   PairSchedule pair_schedule_ = pair_schedule_from_environment();
