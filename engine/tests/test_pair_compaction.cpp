@@ -1,10 +1,10 @@
 // Pass (1) of the SIMD pair loop, the compaction (pair_kernels.hpp), on hand-made lists: the scalar
 // compactor keeps exactly the entries this test's own reading of the touching test keeps (minimum image,
-// !(d^2 >= (R_i + R_j)^2) with NaN kept, a cohesion range), and every path's own compactor (AVX-512 where
-// the CPU has it) gives the scalar one's arrays bit for bit: each kept entry's particles, entry number and
-// separation, the separated entries, the running count per row and the touching count. The rows are
-// of every length from 0 to 19 (a vector of 8 entries holds none, part of one, one or several rows), the
-// separations cross the periodic boundaries both ways, and some pairs touch exactly (not kept).
+// !(d^2 >= (R_i + R_j)^2) with NaN kept, a cohesion range), and every path's own compactor gives the scalar
+// one's arrays bit for bit: each kept entry's particles, entry number and separation, the separated entries,
+// the running count per row and the touching count. The rows are of every length from 0 to 19 (a vector of 8
+// entries holds none, part of one, one or several rows), the separations cross the periodic boundaries both
+// ways, and some pairs touch exactly (not kept).
 #include "dosator/core/box.hpp"
 #include "dosator/core/pair_kernels.hpp"
 #include "dosator/process/packing.hpp"
@@ -163,8 +163,8 @@ TEST(PairCompaction, EveryPathsCompactorGivesTheScalarArrays) {
   std::size_t compared = 0;
   for (const PairPath path : available_pair_paths()) {
     const PairKernels kernels = pair_kernels(path);
-    if (path == PairPath::avx512) {
-      EXPECT_NE(kernels.compact, nullptr) << "AVX-512 has its own compactor";
+    if (path == PairPath::avx2 || path == PairPath::avx512) {
+      EXPECT_NE(kernels.compact, nullptr) << kernels.description() << " has its own compactor";
     }
     if (kernels.compact == nullptr) continue;
     for (const double range : {0.0, 12e-6})

@@ -114,8 +114,9 @@ struct PairKernels {
   // Per law, in ContactLaws order; nullptr: the law runs the fused scalar loop (the scalar path, and a law
   // whose normal sub-model is not a lane template on a SIMD path).
   std::array<PairEvaluator, ContactLaws::size> evaluate{};
-  // The path's own compaction for one-material beds; nullptr: compact_rows_scalar. (AVX-512's compress
-  // instructions keep a row's touching entries in one step; the narrower paths have no such instruction.)
+  // The path's own compaction where every pair uses one pair-table entry; nullptr: compact_rows_scalar.
+  // (AVX-512 and AVX2: the entries in vectors across rows, the touching ones moved to the front by
+  // vcompress or by a table permutation; SSE2's 2 lanes would gain little.)
   PairCompactor compact = nullptr;
   std::string description() const; // e.g. "AVX-512, 8 lanes"
 };
