@@ -148,6 +148,8 @@ TEST(PairCompaction, ScalarKeepsTheTouchingEntriesInListOrder) {
       EXPECT_TRUE(same_bits(c.scratch.dx[k], d.x) && same_bits(c.scratch.dy[k], d.y) &&
                   same_bits(c.scratch.dz[k], d.z))
           << "entry " << e;
+      EXPECT_EQ(c.scratch.ri[k], l.radius[c.scratch.first[k]]) << "entry " << e;
+      EXPECT_EQ(c.scratch.rj[k], l.radius[j]) << "entry " << e;
       // The minimum image: no component beyond half the periodic sides (NaN aside).
       if (!std::isnan(d.y)) {
         EXPECT_LE(std::fabs(d.x), l.half.x);
@@ -185,6 +187,9 @@ TEST(PairCompaction, EveryPathsCompactorGivesTheScalarArrays) {
           ASSERT_TRUE(same_bits(a.scratch.dx[k], b.scratch.dx[k]) &&
                       same_bits(a.scratch.dy[k], b.scratch.dy[k]) &&
                       same_bits(a.scratch.dz[k], b.scratch.dz[k]))
+              << what << ", contact " << k;
+          ASSERT_TRUE(same_bits(a.scratch.ri[k], b.scratch.ri[k]) &&
+                      same_bits(a.scratch.rj[k], b.scratch.rj[k]))
               << what << ", contact " << k;
         }
         for (std::uint32_t s = 0; s < a.result.apart; ++s)

@@ -193,6 +193,8 @@ PairCompaction compact_rows(const PairCompactInput& in, std::uint32_t begin, std
     _mm256_storeu_pd(dx + n, keep_lanes(ex, keep));
     _mm256_storeu_pd(dy + n, keep_lanes(ey, keep));
     _mm256_storeu_pd(dz + n, keep_lanes(ez, keep));
+    _mm256_storeu_pd(out.ri + n, keep_lanes(ri, keep));
+    _mm256_storeu_pd(out.rj + n, keep_lanes(rj, keep));
     store4(separated + apart, keep_lanes(number, gone));
     const __m128i below = _mm_cvtepu8_epi32(_mm_cvtsi32_si128(static_cast<int>(tables.kept_below[keep])));
     store4(kept_before + k, _mm_add_epi32(below, _mm_set1_epi32(static_cast<int>(n))));

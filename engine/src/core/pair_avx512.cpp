@@ -179,6 +179,8 @@ PairCompaction compact_rows(const PairCompactInput& in, std::uint32_t begin, std
     _mm512_storeu_pd(dx + n, _mm512_maskz_compress_pd(keep, ex));
     _mm512_storeu_pd(dy + n, _mm512_maskz_compress_pd(keep, ey));
     _mm512_storeu_pd(dz + n, _mm512_maskz_compress_pd(keep, ez));
+    _mm512_storeu_pd(out.ri + n, _mm512_maskz_compress_pd(keep, ri));
+    _mm512_storeu_pd(out.rj + n, _mm512_maskz_compress_pd(keep, rj));
     store8(separated + apart, _mm512_maskz_compress_epi32(gone, number));
     const __m512i below =
         _mm512_maskz_cvtepu8_epi32(0xFFFF, _mm_cvtsi64_si128(static_cast<long long>(kept_below[keep])));

@@ -28,6 +28,7 @@ PairCompaction compact_rows(const PairCompactInput& in, std::uint32_t begin, std
   std::uint32_t *const first = out.first, *const second = out.second;
   std::uint32_t *const entry = out.entry, *const pair = out.pair, *const separated = out.separated;
   double *const dx = out.dx, *const dy = out.dy, *const dz = out.dz;
+  double *const radius_i = out.ri, *const radius_j = out.rj;
   for (std::uint32_t i = begin; i < end; ++i) {
     const Vec3 xi = position[i];
     const double ri = radius[i];
@@ -41,7 +42,8 @@ PairCompaction compact_rows(const PairCompactInput& in, std::uint32_t begin, std
       __builtin_prefetch(&radius[ahead]);
       __builtin_prefetch(&history[e + prefetch_ahead < last ? e + prefetch_ahead : last], 1);
       const Vec3 d = minimum_image(xi - position[j], in.half, in.full);
-      const double sum_r = ri + radius[j];
+      const double rj = radius[j];
+      const double sum_r = ri + rj;
       const double dist2 = dot(d, d);
       bool touches = !(dist2 >= sum_r * sum_r); // the fused loop's test, NaN included
       if constexpr (Ranged) {
@@ -56,6 +58,8 @@ PairCompaction compact_rows(const PairCompactInput& in, std::uint32_t begin, std
       dx[n] = d.x;
       dy[n] = d.y;
       dz[n] = d.z;
+      radius_i[n] = ri;
+      radius_j[n] = rj;
       separated[e - first_entry - n] = e; // entries so far minus those kept
       n += static_cast<std::uint32_t>(touches);
     }

@@ -127,7 +127,7 @@ void evaluate_batch(const PairContacts& c, const PairParticles& p, ContactHistor
   const Index i3 = i1 * 3u, j3 = j1 * 3u;
   const Index e5 = load_index<T>(c.entry + k0) * static_cast<std::uint32_t>(history_stride);
   const Vec3Of<T> d{load<T>(c.dx + k0), load<T>(c.dy + k0), load<T>(c.dz + k0)};
-  const T ri(T::Target::gather(p.radius, i1)), rj(T::Target::gather(p.radius, j1));
+  const T ri(load<T>(c.ri + k0)), rj(load<T>(c.rj + k0)); // the compaction's (read there already)
   const PairKinematicsOf<T> k = pair_kinematics_of<T>(
       d, sqrt(dot(d, d)), ri, rj, T(T::Target::gather(p.mass, i1)), T(T::Target::gather(p.mass, j1)),
       gather3<T>(p.velocity, i3), gather3<T>(p.angular_velocity, i3), gather3<T>(p.velocity, j3),

@@ -128,17 +128,34 @@ PairContacts PairScratch::reserve(std::size_t n) {
   const std::size_t room = n + pair_padding;
   for (auto* v : {&first, &second, &entry, &pair, &separated, &row_of_entry, &kept_before})
     if (v->size() < room) v->resize(room);
-  for (auto* v : {&dx, &dy, &dz, &fx, &fy, &fz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz})
+  for (auto* v : {&dx, &dy, &dz, &ri, &rj, &fx, &fy, &fz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz})
     if (v->size() < room) v->resize(room);
-  return {0,          0,          first.data(), second.data(), entry.data(), pair.data(),
-          dx.data(),  dy.data(),  dz.data(),    fx.data(),     fy.data(),    fz.data(),
-          tix.data(), tiy.data(), tiz.data(),   tjx.data(),    tjy.data(),   tjz.data()};
+  PairContacts c;
+  c.first = first.data();
+  c.second = second.data();
+  c.entry = entry.data();
+  c.pair = pair.data();
+  c.dx = dx.data();
+  c.dy = dy.data();
+  c.dz = dz.data();
+  c.ri = ri.data();
+  c.rj = rj.data();
+  c.fx = fx.data();
+  c.fy = fy.data();
+  c.fz = fz.data();
+  c.tix = tix.data();
+  c.tiy = tiy.data();
+  c.tiz = tiz.data();
+  c.tjx = tjx.data();
+  c.tjy = tjy.data();
+  c.tjz = tjz.data();
+  return c;
 }
 
 CompactArrays PairScratch::compact_arrays() {
   return {first.data(),     second.data(),       entry.data(),       pair.data(), row_end.data(),
           separated.data(), row_of_entry.data(), kept_before.data(), dx.data(),   dy.data(),
-          dz.data()};
+          dz.data(),        ri.data(),           rj.data()};
 }
 
 } // namespace dosator

@@ -513,7 +513,7 @@ void Simulation::pad_contacts(PairScratch& scratch, std::size_t n) {
   for (std::size_t k = n; k % pair_padding != 0; ++k) {
     for (auto* v : {&scratch.first, &scratch.second, &scratch.entry, &scratch.pair})
       (*v)[k] = (*v)[n - 1];
-    for (auto* v : {&scratch.dx, &scratch.dy, &scratch.dz})
+    for (auto* v : {&scratch.dx, &scratch.dy, &scratch.dz, &scratch.ri, &scratch.rj})
       (*v)[k] = (*v)[n - 1];
   }
 }

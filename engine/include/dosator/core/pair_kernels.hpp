@@ -32,6 +32,7 @@ struct PairContacts {
   // pair table index material_i * M + material_j; nullptr: 0 for every contact (one material)
   const std::uint32_t* pair = nullptr;
   const double *dx = nullptr, *dy = nullptr, *dz = nullptr; // d = x_i - x_j, minimum image
+  const double *ri = nullptr, *rj = nullptr;                // the radii of i and j
   double *fx = nullptr, *fy = nullptr, *fz = nullptr;       // out: contact force on i
   // out: r_i (n x F_t) and r_j (n x F_t), subtracted from the torques of i and j
   double *tix = nullptr, *tiy = nullptr, *tiz = nullptr;
@@ -54,7 +55,7 @@ using PairEvaluator = void (*)(const PairContacts& contacts, const PairParticles
 // std::vector: nothing of theirs may be an inline function the baseline code could link, lanes.hpp).
 struct CompactArrays {
   std::uint32_t *first, *second, *entry, *pair, *row_end, *separated, *row_of_entry, *kept_before;
-  double *dx, *dy, *dz;
+  double *dx, *dy, *dz, *ri, *rj;
 };
 
 // Per-thread buffers of the three passes, reused from step to step; one cache line or more each, so that
@@ -62,7 +63,7 @@ struct CompactArrays {
 struct alignas(64) PairScratch {
   std::vector<std::uint32_t> first, second, entry, pair, row_end, separated;
   std::vector<std::uint32_t> row_of_entry, kept_before; // a compactor's own (pair_avx512.cpp)
-  std::vector<double> dx, dy, dz, fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz;
+  std::vector<double> dx, dy, dz, ri, rj, fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz;
   // Room for n contacts and their padding; returns the view of the arrays (count 0).
   PairContacts reserve(std::size_t n);
   CompactArrays compact_arrays(); // the compaction's arrays (valid until the next reserve)
@@ -83,9 +84,9 @@ struct PairCompactInput {
 };
 
 // Pass (1) over rows begin .. end into a PairScratch's arrays: the kept entries in list order in first,
-// second, entry, pair (materials > 1), dx, dy, dz; the running kept count after each row in row_end; the
-// entries not kept, in list order, in separated. The arrays need room for the rows' entries plus pair_padding
-// (a compactor may write whole vectors past what it keeps).
+// second, entry, pair (materials > 1), dx, dy, dz, ri, rj; the running kept count after each row in row_end;
+// the entries not kept, in list order, in separated. The arrays need room for the rows' entries plus
+// pair_padding (a compactor may write whole vectors past what it keeps).
 struct PairCompaction {
   std::uint32_t kept = 0;   // entries kept: touching, or within range of touching (range > 0)
   std::uint32_t apart = 0;  // entries not kept (their pairs separated: the caller drops their history)
