@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <utility>
 #include <vector>
@@ -271,6 +272,87 @@ TEST(NeighbourList, HistorySurvivesRebuildWithOrientationFlip) {
   const Vec3 last = rebuilt.spring_a.back();
   for (int a = 0; a < 3; ++a)
     EXPECT_EQ(rebuilt.spring_b[a], -last[a]);
+}
+
+// Protects the rebuild that refills the list's arrays in place (and keeps the carried pairs in the caller's
+// storage): over rebuilds of a jiggled packing the list still equals the O(N^2) reference, every pair's
+// history is the one it had before, found by particle ids (negated where the pair's orientation flipped),
+// pairs new to the list start from zero, and once the entry count fits, the arrays are not reallocated
+// (the storage the memory at peak depends on: bench/RESULTS.md, "Memory at peak, session 18").
+TEST(NeighbourList, RebuildRefillsItsArraysInPlaceAndCarriesEveryHistory) {
+  omp_set_num_threads(1);
+  Box box;
+  box.lo = {0.0, 0.0, 0.0};
+  box.hi = {1.3e-3, 1.1e-3, 1.0};
+  box.periodic = {true, true, false};
+  const double skin = 1e-5;
+  Particles p = random_particles(500, box, {0, 0, 8e-4}, 77);
+  NeighbourList list, carry;
+  std::vector<std::uint32_t> new_to_old;
+  rebuild_neighbour_list(p, box, skin, list, new_to_old, 0.0, &carry);
+  Random rng(8);
+  std::size_t carried = 0, flipped = 0, fresh = 0, kept_storage = 0;
+  const auto zero = [](const ContactHistory& h) {
+    return h.spring.x == 0.0 && h.spring.y == 0.0 && h.spring.z == 0.0 && h.delta_max == 0.0 && !h.sliding;
+  };
+  for (int round = 0; round < 12; ++round) {
+    using Key = std::pair<std::uint64_t, std::uint64_t>;
+    std::map<Key, ContactHistory> before; // (id of the row's particle, id of its partner)
+    for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
+      for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+        ContactHistory& h = list.history[e];
+        if ((e + static_cast<std::uint32_t>(round)) % 3 == 0) { // a third get a history this round
+          h.spring = {1e-9 * (e + 1), -2e-9 * (i + 1), 3e-9};
+          h.delta_max = 1e-8 * (round + 1);
+          h.sliding = (e % 2) != 0;
+        }
+        before[{p.id[i], p.id[list.partner[e]]}] = h; // and the rest keep what earlier rounds gave them
+      }
+    for (Vec3& x : p.position) // under half the skin: no pair is lost
+      x += 0.45 * skin / std::sqrt(3.0) *
+           Vec3{2 * rng.uniform() - 1, 2 * rng.uniform() - 1, 2 * rng.uniform() - 1};
+    const ContactHistory* history = list.history.data();
+    const std::uint32_t* partner = list.partner.data();
+    const std::size_t history_room = list.history.capacity(), partner_room = list.partner.capacity();
+    rebuild_neighbour_list(p, box, skin, list, new_to_old, 0.0, &carry);
+    if (list.history.size() <= history_room && list.partner.size() <= partner_room) {
+      EXPECT_EQ(list.history.data(), history) << "round " << round;
+      EXPECT_EQ(list.partner.data(), partner) << "round " << round;
+      ++kept_storage;
+    }
+    std::size_t count = 0;
+    ASSERT_EQ(list_pairs(list, p, count), brute_pairs(p, box, skin)) << "round " << round;
+    for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
+      for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+        const std::uint64_t a = p.id[i], b = p.id[list.partner[e]];
+        const ContactHistory& h = list.history[e];
+        const auto same = before.find({a, b}), other = before.find({b, a});
+        if (same != before.end() && !zero(same->second)) {
+          for (int c = 0; c < 3; ++c)
+            ASSERT_EQ(h.spring[c], same->second.spring[c]);
+          ASSERT_EQ(h.delta_max, same->second.delta_max);
+          ASSERT_EQ(h.sliding, same->second.sliding);
+          ++carried;
+        } else if (other != before.end() && !zero(other->second)) {
+          for (int c = 0; c < 3; ++c)
+            ASSERT_EQ(h.spring[c], -other->second.spring[c]);
+          ASSERT_EQ(h.delta_max, other->second.delta_max);
+          ASSERT_EQ(h.sliding, other->second.sliding);
+          ++flipped;
+        } else {
+          ASSERT_EQ(h.spring.x, 0.0);
+          ASSERT_EQ(h.spring.y, 0.0);
+          ASSERT_EQ(h.spring.z, 0.0);
+          ASSERT_EQ(h.delta_max, 0.0);
+          ASSERT_FALSE(h.sliding);
+          ++fresh;
+        }
+      }
+  }
+  EXPECT_GT(carried, 1000u);
+  EXPECT_GT(flipped, 0u) << "the rounds must swap some pair's order";
+  EXPECT_GT(fresh, 1000u);
+  EXPECT_GE(kept_storage, 6u) << "the arrays must stay in place once their size has settled";
 }
 
 // Protects the default skin: a quarter of the smallest radius (a power-of-two factor: exact), 0 without

@@ -50,6 +50,19 @@ double default_skin(const std::vector<double>& radius) {
 
 namespace {
 
+// v resized to n, its storage kept where it is large enough and otherwise replaced with room to spare: the
+// list's arrays are refilled at every rebuild with slightly different lengths, and storage freed and
+// allocated anew each time leaves holes in the heap that stay resident (bench/RESULTS.md, "Memory at
+// peak, session 18").
+template <class T>
+void fit(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) {
+    std::vector<T>().swap(v);
+    v.reserve(n + n / 8);
+  }
+  v.resize(n);
+}
+
 // Smallest and largest coordinate a of the points (min and max are exact: any split gives the same values).
 std::pair<double, double> bounds(const std::vector<Vec3>& x, int a) {
   double lo = x[0][a], hi = lo;
@@ -178,7 +191,8 @@ struct HalfListSearch {
 
 // Fills row_start and partner for the sorted particles (history zero): a counting pass, then a filling pass.
 void build_half_list(const HalfListSearch& search, std::size_t n, NeighbourList& list) {
-  list.row_start.assign(n + 1, 0);
+  fit(list.row_start, n + 1);
+  std::fill(list.row_start.begin(), list.row_start.end(), 0u);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t count = 0;
@@ -186,8 +200,8 @@ void build_half_list(const HalfListSearch& search, std::size_t n, NeighbourList&
     list.row_start[i + 1] = count;
   }
   prefix_sum(list.row_start);
-  list.partner.resize(list.row_start[n]);
-  list.history.assign(list.row_start[n], ContactHistory{});
+  fit(list.partner, list.row_start[n]);
+  fit(list.history, list.row_start[n]); // every entry written by carry_history or zeroed by the caller
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = list.row_start[i];
@@ -197,11 +211,11 @@ void build_half_list(const HalfListSearch& search, std::size_t n, NeighbourList&
 
 // The list reduced to its pairs with a history (touching, or touched since their last zeroing), in the same
 // rows and order: what carry_history reads of a previous list, since a pair it does not find reads as zero,
-// as the dropped pairs' histories are. A rebuild holds this beside the new list, not the whole old list.
-NeighbourList pairs_with_history(const NeighbourList& l) {
-  NeighbourList kept;
+// as the dropped pairs' histories are. A rebuild holds this while it refills the list's arrays.
+void pairs_with_history(const NeighbourList& l, NeighbourList& kept) {
   const std::size_t n = l.row_start.size() - 1;
-  kept.row_start.assign(n + 1, 0);
+  fit(kept.row_start, n + 1);
+  kept.row_start[0] = 0;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t count = 0;
@@ -210,8 +224,8 @@ NeighbourList pairs_with_history(const NeighbourList& l) {
     kept.row_start[i + 1] = count;
   }
   prefix_sum(kept.row_start);
-  kept.partner.resize(kept.row_start[n]);
-  kept.history.resize(kept.row_start[n]);
+  fit(kept.partner, kept.row_start[n]);
+  fit(kept.history, kept.row_start[n]);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = kept.row_start[i];
@@ -221,12 +235,11 @@ NeighbourList pairs_with_history(const NeighbourList& l) {
         kept.history[k++] = l.history[e];
       }
   }
-  return kept;
 }
 
 // to = from, the copy in parallel (static: each thread writes the block of particles it owns).
 void copy_positions(const std::vector<Vec3>& from, std::vector<Vec3>& to) {
-  to.resize(from.size());
+  fit(to, from.size());
   const std::size_t n = from.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i)
@@ -245,38 +258,42 @@ void carry_history(const NeighbourList& previous, const std::vector<std::uint32_
 }
 
 void rebuild_neighbour_list(Particles& p, const Box& box, double skin, NeighbourList& list,
-                            std::vector<std::uint32_t>& new_to_old, double reach) {
+                            std::vector<std::uint32_t>& new_to_old, double reach, NeighbourList* carry) {
   const std::size_t n = p.size();
-  NeighbourList next;
-  next.skin = skin;
-  next.reach = reach;
+  list.skin = skin;
+  list.reach = reach;
   const double margin = skin + reach; // beyond R_i + R_j (reach 0: the skin, bit for bit)
-  next.builds = list.builds + 1;
+  ++list.builds;
   if (n == 0) { // nothing to sort: one empty slab
-    next.row_start = {0};
-    next.slab_start = {0, 0};
+    list.row_start = {0};
+    list.partner.clear();
+    list.history.clear();
+    list.slab_start = {0, 0};
+    list.position_at_build.clear();
     new_to_old.clear();
-    list = std::move(next);
     return;
   }
   const CellGrid grid = list_grid(p, box, 2.0 * largest(p.radius) + margin);
-  // Only the pairs with a history are carried over: the old list is freed before the new one is built.
-  NeighbourList previous;
-  if (list.row_start.size() == n + 1) previous = pairs_with_history(list);
-  list = NeighbourList{};
+  // Only the pairs with a history are carried over (into `carry`'s storage, kept by the caller between
+  // rebuilds); the list's own arrays are then refilled in place.
+  NeighbourList local;
+  NeighbourList& previous = carry != nullptr ? *carry : local;
+  const bool carried = list.row_start.size() == n + 1;
+  if (carried) pairs_with_history(list, previous);
   grid.wrap(p.position); // periodic coordinates are continuous between builds
   // Spatial order, x slowest; the sort is stable, so the order is a pure function of the state.
   CellBins bins = grid.bin(p.position);
   p.permute(bins.order);
   const int slabs = slab_count(grid);
-  next.slab_start = slab_ranges(grid, slabs, bins.cell_start);
+  list.slab_start = slab_ranges(grid, slabs, bins.cell_start);
   build_half_list({p, grid, bins.cell_start, slabs > 1, box.half_length(), box.full_length(), margin}, n,
-                  next);
-  if (previous.row_start.size() == n + 1) carry_history(previous, bins.order, next);
-  previous = NeighbourList{};
-  copy_positions(p.position, next.position_at_build);
+                  list);
+  if (carried)
+    carry_history(previous, bins.order, list);
+  else
+    std::fill(list.history.begin(), list.history.end(), ContactHistory{});
+  copy_positions(p.position, list.position_at_build);
   new_to_old = std::move(bins.order);
-  list = std::move(next);
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p, const Box& box,

@@ -130,7 +130,7 @@ void Simulation::prepare() {
 }
 
 void Simulation::rebuild() {
-  rebuild_neighbour_list(particles_, box_, settings_.skin, list_, new_to_old_, pair_range_);
+  rebuild_neighbour_list(particles_, box_, settings_.skin, list_, new_to_old_, pair_range_, &list_carry_);
   pair_gather_.current = false;
   find_uniform_pair();
   for (auto& h : wall_history_)

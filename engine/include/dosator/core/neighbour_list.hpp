@@ -48,9 +48,12 @@ double default_skin(const std::vector<double>& radius);
 // Sorts particles spatially (cell order, x slowest) and rebuilds `list` for the sorted order, carrying
 // the history of every pair still listed over from the previous list. `new_to_old` receives the
 // permutation applied to the particles (callers permute per-particle state of their own with it).
+// `list`'s arrays are refilled in place; `carry` (optional) lends the storage for the pairs carried over,
+// so that a caller that rebuilds often allocates nothing once the sizes have settled.
 // Throws InputError if a periodic axis is shorter than 3 cutoffs (2 R_max + reach + skin).
 void rebuild_neighbour_list(Particles& particles, const Box& box, double skin, NeighbourList& list,
-                            std::vector<std::uint32_t>& new_to_old, double reach = 0.0);
+                            std::vector<std::uint32_t>& new_to_old, double reach = 0.0,
+                            NeighbourList* carry = nullptr);
 
 // Sets the history of every pair of `list` to that of the same pair in `previous` (zero if not listed
 // there), oriented as in `list`. Particle k of `list` is particle previous_index[k] of `previous`.
