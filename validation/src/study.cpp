@@ -180,17 +180,35 @@ std::string trend_statement(const std::vector<PointSummary>& rows) {
       pressure.front(), pressure.back(), pressure.front() / pressure.back());
 }
 
+// A configuration file as the README names it: from the root of the repository that holds the report (the
+// nearest folder above it with a .git entry), so that a committed report names the repository's files and
+// not the machine's; a file outside that repository (or with none) keeps its full path.
+std::string repository_name(const fs::path& p, const fs::path& report_dir) {
+  std::error_code ec;
+  const fs::path file = fs::weakly_canonical(p, ec);
+  for (fs::path d = fs::weakly_canonical(report_dir, ec); !ec && !d.empty(); d = d.parent_path()) {
+    if (fs::exists(d / ".git", ec)) {
+      const fs::path rel = file.lexically_relative(d);
+      return !rel.empty() && *rel.begin() != ".." ? rel.generic_string() : p.string();
+    }
+    if (d == d.parent_path()) break;
+  }
+  return p.string();
+}
+
 void write_readme(const SweepStudy& s, const std::vector<PointSummary>& rows, const fs::path& file) {
   write_file_atomically(file, [&](std::ostream& out) {
     out << "# Process study " << s.name << "\n\n" << s.description << "\n\n";
     if (!s.thesis.empty()) out << "**Thesis:** " << s.thesis << "\n\n";
-    out << "Base run `" << s.run_config.string() << "` on `" << s.bed_config.string() << "`; swept:";
+    const fs::path here = file.parent_path();
+    out << "Base run `" << repository_name(s.run_config, here) << "` on `"
+        << repository_name(s.bed_config, here) << "`; swept:";
     for (const SweepKey& k : s.keys)
       out << " `" << k.key << "`" << (k.to_bed ? (k.to_run ? " (bed and run)" : " (bed)") : "");
     out << ". Written by `dosator study` (validation/studies/README.md)";
     if (!s.store_dir.empty())
-      out << " from the work folder's traces, else its trace store `"
-          << store_name(s.store_dir, file.parent_path()) << "`";
+      out << " from the work folder's traces, else its trace store `" << repository_name(s.store_dir, here)
+          << "`";
     out << ".\n\n"
            "![rho_rel and pressure over z_rel and the absolute position; chamber mass over "
            "time](study.png)\n\n"

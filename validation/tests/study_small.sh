@@ -34,6 +34,18 @@ for x in 4e-04 6e-04 0.001; do
   grep -q '^all,0\.[0-9]' "$work/w/report/slice_x_$x.csv"
 done
 grep -q "This engine:" "$work/w/report/README.md"
+# The README names the configuration files from the repository's root where the report lies in the
+# checkout that holds them (a committed report must not name this machine's folders).
+root=$(cd "$here/.." && pwd)
+names='run01_luding.toml` on `' # a build outside the checkout: the full paths
+case "$(cd "$work" && pwd)/" in
+"$root"/*) [ -e "$root/.git" ] && names='Base run `validation/runs/ci/run01_luding.toml` on `validation/runs/ci/bed_luding_h5.toml`' ;;
+esac
+grep -qF "$names" "$work/w/report/README.md" || {
+  echo "study_small: the README does not name the base run as: $names" >&2
+  grep "Base run" "$work/w/report/README.md" >&2
+  exit 1
+}
 
 "$program" study "$study" --work "$work/w" --jobs 2 --threads 1 >"$work/second.log"
 test "$(grep -c '^  reusing ' "$work/second.log")" -eq 4   # the bed and the three traces
