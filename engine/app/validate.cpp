@@ -9,6 +9,8 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -79,6 +81,19 @@ Subcommand add_validate(CLI::App& app) {
                      "reuse beds and finished traces in the work folder (resume interrupted runs)");
   validate->add_flag("--fresh", vo.fresh, "recreate every bed and trace (overrides the manifest's reuse)");
   validate->add_flag("--dry-run", vo.dry_run, "print the commands and the cost estimate, run nothing");
+  validate
+      ->add_option("--rate", vo.rate,
+                   "particle-steps/s per thread the plan's times assume (default: run 8 at thesis scale on "
+                   "the development machine, 1.38e7)")
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            char* end = nullptr;
+            const double x = std::strtod(v.c_str(), &end);
+            return end != v.c_str() && *end == '\0' && std::isfinite(x) && x > 0.0
+                       ? std::string{}
+                       : "must be a number of particle-steps/s per thread > 0, got '" + v + "'";
+          },
+          "RATE > 0"));
   validate->add_flag("--verbose", vo.verbose, "list every dataset in comparisons");
   validate
       ->add_option("--ensemble", vo.ensemble,

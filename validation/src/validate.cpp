@@ -123,10 +123,15 @@ std::vector<RunEntry> runs_to_compute(const Suite& suite, const std::vector<RunE
   return rest;
 }
 
-// Particle-steps per second per thread that the plan's time estimate assumes: thesis-scale run 8 at 2
-// threads on the development machine, alone, 20.1 M particle-steps/s (bench/RESULTS.md, "Against the
-// targets, session 9"). Rough: a bed, a loaded machine or another CPU differs.
-constexpr double planning_rate_per_thread = 1.0e7;
+// Particle-steps per second per thread that the plan's time estimate assumes unless --rate says otherwise:
+// thesis-scale run 8 at 2 threads on the development machine, alone, 4.99e10 particle-steps in 1812 s =
+// 27.6 M particle-steps/s (bench/RESULTS.md, "The compaction in SIMD", session 17). Rough: a bed, a loaded
+// machine or another CPU differs.
+constexpr double planning_rate_per_thread = 1.38e7;
+
+double plan_rate(const ValidateOptions& o) {
+  return o.rate > 0.0 ? o.rate : planning_rate_per_thread;
+}
 
 void print_plan(const Suite& suite, const std::vector<RunEntry>& runs, const std::vector<Task>& tasks,
                 const ValidateOptions& o, const Settings& s, const std::vector<std::string>& stored) {
@@ -149,14 +154,13 @@ void print_plan(const Suite& suite, const std::vector<RunEntry>& runs, const std
   }
   std::printf("dosator validate: suite %s (%s), %zu run(s), %d job(s) x %d thread(s), work folder %s\n",
               suite.name.c_str(), suite.file.c_str(), runs.size(), o.jobs, s.threads, s.work.c_str());
-  const double rate =
-      planning_rate_per_thread * s.threads * std::min<double>(o.jobs, static_cast<double>(runs.size()));
+  const double rate = plan_rate(o) * s.threads * std::min<double>(o.jobs, static_cast<double>(runs.size()));
   std::printf(
       "  estimated %.3g particle-steps to compute of %.3g in all (%d run(s) done, %d resumed)%s, about "
-      "%.1f min at %.2g particle-steps/s per thread\n",
+      "%.1f min at %.3g particle-steps/s per thread\n",
       remaining, all_cost, reused, resumed,
       stored.empty() ? "" : strprintf(", %zu in the trace store", stored.size()).c_str(),
-      remaining / rate / 60, planning_rate_per_thread);
+      remaining / rate / 60, plan_rate(o));
   for (const std::string& name : stored)
     std::printf("  stored %s\n", (suite.store_dir / (name + ".h5")).c_str());
   for (const Task& t : tasks) {
@@ -168,12 +172,12 @@ void print_plan(const Suite& suite, const std::vector<RunEntry>& runs, const std
 
 // Each command with its own estimate as a shell comment (a bed: its own cost; a run: what is left of it), so
 // that the runs can be chosen cheapest first and a line still pastes into a shell.
-void print_commands(const Suite& suite, const std::vector<Task>& tasks, const Settings& s) {
+void print_commands(const Suite& suite, const std::vector<Task>& tasks, const Settings& s, double rate) {
   for (const Task& t : tasks) {
     if (t.state == TaskState::reused) continue;
     const double cost = t.is_bed ? suite.bed(t.name).estimated_cost() : t.cost;
     std::printf("  %s   # %.3g particle-steps, ~%.0f min\n", quote_command(t.argv).c_str(), cost,
-                cost / (planning_rate_per_thread * s.threads) / 60);
+                cost / (rate * s.threads) / 60);
   }
 }
 
@@ -299,7 +303,7 @@ int run_validation(const ValidateOptions& o) {
   std::vector<Task> tasks = plan_tasks(suite, runs_to_compute(suite, runs, o, s, stored), o, s);
   print_plan(suite, runs, tasks, o, s, stored);
   if (o.dry_run) {
-    print_commands(suite, tasks, s);
+    print_commands(suite, tasks, s, plan_rate(o));
     return 0;
   }
   prepare_work_folder(tasks, s);

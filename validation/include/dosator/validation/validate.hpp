@@ -25,6 +25,7 @@ struct ValidateOptions {
   bool write_report = false;         // default: on for a suite without references ("full")
   bool fresh = false, reuse = false; // override the manifest's reuse
   bool dry_run = false;
+  double rate = 0.0; // particle-steps/s per thread the plan's times assume; 0 = planning_rate_per_thread
   bool verbose = false;
   std::optional<Tolerance> tolerance; // overrides the manifest
   std::vector<std::string> sets;      // --set for every dose run
