@@ -189,7 +189,8 @@ struct HalfListSearch {
   }
 };
 
-// Fills row_start and partner for the sorted particles (history zero): a counting pass, then a filling pass.
+// Fills row_start and partner for the sorted particles (history sized to match, not written: the caller
+// carries or zeroes it): a counting pass, then a filling pass.
 void build_half_list(const HalfListSearch& search, std::size_t n, NeighbourList& list) {
   fit(list.row_start, n + 1);
   std::fill(list.row_start.begin(), list.row_start.end(), 0u);
@@ -260,9 +261,11 @@ void carry_history(const NeighbourList& previous, const std::vector<std::uint32_
 void rebuild_neighbour_list(Particles& p, const Box& box, double skin, NeighbourList& list,
                             std::vector<std::uint32_t>& new_to_old, double reach, NeighbourList* carry) {
   const std::size_t n = p.size();
+  const double margin = skin + reach; // beyond R_i + R_j (reach 0: the skin, bit for bit)
+  // Checked first (it throws for a short periodic axis), so that a refused rebuild leaves the list as it was.
+  const CellGrid grid = n > 0 ? list_grid(p, box, 2.0 * largest(p.radius) + margin) : CellGrid{};
   list.skin = skin;
   list.reach = reach;
-  const double margin = skin + reach; // beyond R_i + R_j (reach 0: the skin, bit for bit)
   ++list.builds;
   if (n == 0) { // nothing to sort: one empty slab
     list.row_start = {0};
@@ -273,7 +276,6 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
     new_to_old.clear();
     return;
   }
-  const CellGrid grid = list_grid(p, box, 2.0 * largest(p.radius) + margin);
   // Only the pairs with a history are carried over (into `carry`'s storage, kept by the caller between
   // rebuilds); the list's own arrays are then refilled in place.
   NeighbourList local;
