@@ -3,6 +3,7 @@
 // rebuild that reverses the pair's orientation.
 #include "dosator/core/neighbour_list.hpp"
 #include "dosator/core/simulation.hpp"
+#include "dosator/error.hpp"
 #include "dosator/process/packing.hpp"
 
 #include <gtest/gtest.h>
@@ -353,6 +354,29 @@ TEST(NeighbourList, RebuildRefillsItsArraysInPlaceAndCarriesEveryHistory) {
   EXPECT_GT(flipped, 0u) << "the rounds must swap some pair's order";
   EXPECT_GT(fresh, 1000u);
   EXPECT_GE(kept_storage, 6u) << "the arrays must stay in place once their size has settled";
+}
+
+// Protects a refused rebuild (a periodic axis shorter than 3 cutoffs): it throws before the list is touched,
+// so the caller still holds the list it had.
+TEST(NeighbourList, ARefusedRebuildLeavesTheListAsItWas) {
+  omp_set_num_threads(1);
+  Box box;
+  box.lo = {0.0, 0.0, 0.0};
+  box.hi = {1.3e-3, 1.1e-3, 1.0};
+  box.periodic = {true, true, false};
+  Particles p = random_particles(300, box, {0, 0, 8e-4}, 5);
+  NeighbourList list;
+  std::vector<std::uint32_t> new_to_old;
+  rebuild_neighbour_list(p, box, 1e-5, list, new_to_old);
+  const NeighbourList before = list;
+  Box short_box = box;
+  short_box.hi.x = 5e-4; // 2 cutoffs of >= 2.5e-4
+  EXPECT_THROW(rebuild_neighbour_list(p, short_box, 2e-5, list, new_to_old), InputError);
+  EXPECT_EQ(list.builds, before.builds);
+  EXPECT_EQ(list.skin, before.skin);
+  EXPECT_EQ(list.row_start, before.row_start);
+  EXPECT_EQ(list.partner, before.partner);
+  EXPECT_EQ(list.slab_start, before.slab_start);
 }
 
 // Protects the default skin: a quarter of the smallest radius (a power-of-two factor: exact), 0 without
