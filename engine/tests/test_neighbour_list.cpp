@@ -275,6 +275,19 @@ TEST(NeighbourList, HistorySurvivesRebuildWithOrientationFlip) {
     EXPECT_EQ(rebuilt.spring_b[a], -last[a]);
 }
 
+namespace {
+
+// 1.3 x 1.1 mm, periodic in x and y (about 5 x 4 list cells at the thesis' sizes), open in z.
+Box periodic_in_x_and_y() {
+  Box box;
+  box.lo = {0.0, 0.0, 0.0};
+  box.hi = {1.3e-3, 1.1e-3, 1.0};
+  box.periodic = {true, true, false};
+  return box;
+}
+
+} // namespace
+
 // Protects the rebuild that refills the list's arrays in place (and keeps the carried pairs in the caller's
 // storage): over rebuilds of a jiggled packing the list still equals the O(N^2) reference, every pair's
 // history is the one it had before, found by particle ids (negated where the pair's orientation flipped),
@@ -282,10 +295,7 @@ TEST(NeighbourList, HistorySurvivesRebuildWithOrientationFlip) {
 // (the storage the memory at peak depends on: bench/RESULTS.md, "Memory at peak, session 18").
 TEST(NeighbourList, RebuildRefillsItsArraysInPlaceAndCarriesEveryHistory) {
   omp_set_num_threads(1);
-  Box box;
-  box.lo = {0.0, 0.0, 0.0};
-  box.hi = {1.3e-3, 1.1e-3, 1.0};
-  box.periodic = {true, true, false};
+  const Box box = periodic_in_x_and_y();
   const double skin = 1e-5;
   Particles p = random_particles(500, box, {0, 0, 8e-4}, 77);
   NeighbourList list, carry;
@@ -360,10 +370,7 @@ TEST(NeighbourList, RebuildRefillsItsArraysInPlaceAndCarriesEveryHistory) {
 // so the caller still holds the list it had.
 TEST(NeighbourList, ARefusedRebuildLeavesTheListAsItWas) {
   omp_set_num_threads(1);
-  Box box;
-  box.lo = {0.0, 0.0, 0.0};
-  box.hi = {1.3e-3, 1.1e-3, 1.0};
-  box.periodic = {true, true, false};
+  const Box box = periodic_in_x_and_y();
   Particles p = random_particles(300, box, {0, 0, 8e-4}, 5);
   NeighbourList list;
   std::vector<std::uint32_t> new_to_old;
