@@ -25,6 +25,9 @@ inline std::size_t differing(const ContactHistory& a, const ContactHistory& b) {
   return differing(a.spring, b.spring) + differing(a.delta_max, b.delta_max) +
          (a.sliding != b.sliding ? 1 : 0);
 }
+inline std::size_t differing(const PackedHistory& a, const PackedHistory& b) {
+  return differing(a.spring, b.spring) + differing(a.delta_max_sliding, b.delta_max_sliding);
+}
 template <class T>
 std::size_t differing(const std::vector<T>& a, const std::vector<T>& b) {
   std::size_t n = a.size() == b.size() ? 0 : 1;

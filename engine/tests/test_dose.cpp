@@ -253,8 +253,10 @@ TEST(Dose, BedRoundTripAndTrim) {
                            now.particles.size() * sizeof(Vec3)));
   ASSERT_EQ(back.list.history.size(), now.list.history.size());
   for (std::size_t k = 0; k < now.list.history.size(); ++k) {
-    EXPECT_EQ(back.list.history[k].spring, now.list.history[k].spring);
-    EXPECT_EQ(back.list.history[k].delta_max, now.list.history[k].delta_max);
+    const ContactHistory b = unpack(back.list.history[k]), n = unpack(now.list.history[k]);
+    EXPECT_EQ(b.spring, n.spring);
+    EXPECT_EQ(b.delta_max, n.delta_max);
+    EXPECT_EQ(b.sliding, n.sliding);
   }
   fs::remove_all(dir);
 }

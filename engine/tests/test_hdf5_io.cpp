@@ -2,6 +2,7 @@
 #include "dosator/core/walls.hpp"
 #include "dosator/error.hpp"
 #include "dosator/io/hdf5.hpp"
+#include "dosator/io/seal.hpp"
 #include "dosator/io/state_file.hpp"
 #include "dosator/io/trace_file.hpp"
 #include "dosator/version.hpp"
@@ -10,10 +11,12 @@
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -257,7 +260,7 @@ TEST_F(Hdf5Io, StateRoundTripContinuesBitwiseIdentically) {
   std::size_t springs = 0, plastic = 0, wall_springs = 0;
   for (const auto& h : saved.list.history) {
     springs += norm(h.spring) > 0;
-    plastic += h.delta_max > 0;
+    plastic += unpack(h).delta_max > 0;
   }
   for (const auto& h : saved.wall_history.at(0))
     wall_springs += norm(h.spring) > 0;
@@ -443,6 +446,46 @@ TEST_F(Hdf5Io, StateRejectsForeignTruncatedCorruptAndInconsistentFiles) {
   broken.wall_history.at(0).resize(s.particles.size() - 1);
   write_state(dir / "broken.h5", broken);
   EXPECT_THROW(read_state(dir / "broken.h5"), InputError);
+}
+
+// A sealed state whose list history holds a delta_max below zero (a writer's logic error: no law writes
+// one) is refused naming the row: the list stores the sliding flag in that sign bit
+// (core/packed_history.hpp), so reading it would turn it into a sliding contact. The file is made with the
+// HDF5 library itself (one element rewritten in place) and sealed again, so only the new check can refuse it.
+TEST_F(Hdf5Io, StateWithANegativeDeltaMaxIsRefusedNamingTheRow) {
+  Simulation sim = make_simulation();
+  sim.run(300);
+  const fs::path path = dir / "state.h5";
+  write_state(path, sim.state());
+  ASSERT_GT(sim.state().list.history.size(), 8u);
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const hid_t d = H5Dopen2(f, "/neighbour_list/history/delta_max", H5P_DEFAULT);
+  ASSERT_GE(d, 0);
+  const hid_t space = H5Dget_space(d);
+  const hsize_t row = 7, one = 1;
+  H5Sselect_hyperslab(space, H5S_SELECT_SET, &row, nullptr, &one, nullptr);
+  const hid_t mem = H5Screate_simple(1, &one, nullptr);
+  const double negative = -2.5e-9;
+  EXPECT_GE(H5Dwrite(d, H5T_NATIVE_DOUBLE, mem, space, H5P_DEFAULT, &negative), 0);
+  H5Sclose(mem);
+  H5Sclose(space);
+  H5Dclose(d);
+  H5Fclose(f);
+  { // the old seal no longer matches: clear the user block and seal the changed content
+    std::fstream block(path, std::ios::in | std::ios::out | std::ios::binary);
+    const std::string zeros(seal::block_size, '\0');
+    block.write(zeros.data(), static_cast<std::streamsize>(zeros.size()));
+  }
+  seal::seal_file(path, "state.h5");
+  try {
+    (void)read_state(path);
+    ADD_FAILURE() << "a negative delta_max was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("state.h5"), std::string::npos) << what;
+    EXPECT_NE(what.find("delta_max[7] = -2.5000000000000001e-09 is negative"), std::string::npos) << what;
+  }
 }
 
 TEST_F(Hdf5Io, WritesAreAtomic) {

@@ -311,18 +311,19 @@ TEST(NeighbourList, RebuildRefillsItsArraysInPlaceAndCarriesEveryHistory) {
     std::map<Key, ContactHistory> before; // (id of the row's particle, id of its partner)
     for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
       for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
-        ContactHistory& h = list.history[e];
+        ContactHistory h = unpack(list.history[e]);
         if ((e + static_cast<std::uint32_t>(round)) % 3 == 0) { // a third get a history this round
           h.spring = {1e-9 * (e + 1), -2e-9 * (i + 1), 3e-9};
           h.delta_max = 1e-8 * (round + 1);
           h.sliding = (e % 2) != 0;
+          list.history[e] = pack(h);
         }
         before[{p.id[i], p.id[list.partner[e]]}] = h; // and the rest keep what earlier rounds gave them
       }
     for (Vec3& x : p.position) // under half the skin: no pair is lost
       x += 0.45 * skin / std::sqrt(3.0) *
            Vec3{2 * rng.uniform() - 1, 2 * rng.uniform() - 1, 2 * rng.uniform() - 1};
-    const ContactHistory* history = list.history.data();
+    const PackedHistory* history = list.history.data();
     const std::uint32_t* partner = list.partner.data();
     const std::size_t history_room = list.history.capacity(), partner_room = list.partner.capacity();
     rebuild_neighbour_list(p, box, skin, list, new_to_old, 0.0, &carry);
@@ -336,7 +337,7 @@ TEST(NeighbourList, RebuildRefillsItsArraysInPlaceAndCarriesEveryHistory) {
     for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
       for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
         const std::uint64_t a = p.id[i], b = p.id[list.partner[e]];
-        const ContactHistory& h = list.history[e];
+        const ContactHistory h = unpack(list.history[e]);
         const auto same = before.find({a, b}), other = before.find({b, a});
         if (same != before.end() && !zero(same->second)) {
           for (int c = 0; c < 3; ++c)
@@ -432,7 +433,7 @@ TEST(NeighbourList, PairHistoryFlipsTheSpringFromTheOtherSideAndCarriesOver) {
        ++i) // stored spring of the owner i relative to its partner: (id_i + 1) (1, 2, 3)
     for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
       const double s = static_cast<double>(p.id[i] + 1);
-      list.history[e] = {Vec3{s, 2 * s, 3 * s}, 4 * s, 1};
+      list.history[e] = pack({Vec3{s, 2 * s, 3 * s}, 4 * s, 1});
     }
   auto index_of_id = [](const Particles& q, std::uint64_t id) {
     return static_cast<std::uint32_t>(std::find(q.id.begin(), q.id.end(), id) - q.id.begin());

@@ -27,7 +27,7 @@ struct HandList {
   std::vector<double> radius;
   std::vector<std::uint16_t> material;
   std::vector<std::uint32_t> row_start{0}, partner;
-  std::vector<ContactHistory> history;
+  std::vector<PackedHistory> history;
   Vec3 half, full;
 };
 
@@ -70,7 +70,7 @@ HandList hand_list() {
       l.partner.push_back(static_cast<std::uint32_t>(rng.uniform() * n) % n);
     l.row_start.push_back(static_cast<std::uint32_t>(l.partner.size()));
   }
-  l.history.assign(l.partner.size(), ContactHistory{});
+  l.history.assign(l.partner.size(), PackedHistory{});
   return l;
 }
 

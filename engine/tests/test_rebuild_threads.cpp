@@ -87,10 +87,11 @@ Scene scene() {
   for (std::size_t e = 0; e < s.previous.history.size(); ++e) {
     if (e % 3 == 0) continue;
     const double v = 1e-9 * static_cast<double>(e + 1);
-    ContactHistory& h = s.previous.history[e];
+    ContactHistory h;
     h.spring = {v, -0.5 * v, 0.25 * v};
     h.delta_max = e % 2 == 0 ? v : 0.0;
     h.sliding = static_cast<decltype(h.sliding)>(e % 5 == 0 ? 1 : 0);
+    s.previous.history[e] = pack(h);
   }
   for (Vec3& x : s.particles.position)
     x += 3e-5 * Vec3{rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5};
@@ -124,7 +125,7 @@ TEST(RebuildThreads, ListAndOrderAreBitwiseTheSameOnAnyThreadCount) {
   for (const Vec3& x : particles[0].position)
     ASSERT_TRUE(x.x >= 0.0 && x.x < start.box.hi.x && x.y >= 0.0 && x.y < start.box.hi.y);
   std::size_t carried = 0;
-  for (const ContactHistory& h : lists[0].history)
+  for (const PackedHistory& h : lists[0].history)
     carried += holds_history(h) ? 1 : 0;
   EXPECT_GT(carried, 1000u);
   for (std::size_t r = 1; r < thread_counts.size(); ++r) {
@@ -208,7 +209,7 @@ TEST(RebuildThreads, SimulationRebuildsAreBitwiseTheSameOnAnyThreadCount) {
   EXPECT_GE(compared_builds, 3);
   EXPECT_GT(least_touching, 15u);
   std::size_t carried = 0;
-  for (const ContactHistory& h : reference.neighbour_list().history)
+  for (const PackedHistory& h : reference.neighbour_list().history)
     carried += holds_history(h) ? 1 : 0;
   EXPECT_GT(carried, 1000u);
 }

@@ -73,7 +73,7 @@ void count_branches(const Simulation& sim, Branches& b) {
   const auto& mats = sim.materials();
   for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
     for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
-      const ContactHistory& h = list.history[e];
+      const ContactHistory h = unpack(list.history[e]);
       const std::uint32_t j = list.partner[e];
       b.sliding += h.sliding;
       if (list.reach > 0.0) {
@@ -116,7 +116,7 @@ void expect_same_run(ContactModelKind model, SlipVariant variant, PairPath path,
   Branches seen;
   const long builds0 = scalar->neighbour_list().builds;
   std::size_t touching_before = scalar->pair_contact_count();
-  std::vector<ContactHistory> before;
+  std::vector<PackedHistory> before;
   long builds_before = 0;
   for (int step = 1; step <= 300; ++step) {
     if (step % 25 == 0) {

@@ -26,17 +26,24 @@ bool NeighbourList::needs_rebuild(const Particles& p) const {
   return rebuild;
 }
 
-ContactHistory NeighbourList::pair_history(std::uint32_t i, std::uint32_t j) const {
-  if (row_start.size() < 2) return {};
-  for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k)
-    if (partner[k] == j) return history[k];
-  for (std::uint32_t k = row_start[j]; k < row_start[j + 1]; ++k)
-    if (partner[k] == i) {
-      ContactHistory flipped = history[k];
+namespace {
+// NeighbourList::pair_history as stored (the flip negates the spring alone, so it applies to either form).
+PackedHistory stored_pair_history(const NeighbourList& l, std::uint32_t i, std::uint32_t j) {
+  if (l.row_start.size() < 2) return {};
+  for (std::uint32_t k = l.row_start[i]; k < l.row_start[i + 1]; ++k)
+    if (l.partner[k] == j) return l.history[k];
+  for (std::uint32_t k = l.row_start[j]; k < l.row_start[j + 1]; ++k)
+    if (l.partner[k] == i) {
+      PackedHistory flipped = l.history[k];
       flipped.spring = -flipped.spring;
       return flipped;
     }
   return {};
+}
+} // namespace
+
+ContactHistory NeighbourList::pair_history(std::uint32_t i, std::uint32_t j) const {
+  return unpack(stored_pair_history(*this, i, j));
 }
 
 // Rebuilds then happen about every (r_min / 8) / (v_max dt) steps, e.g. every ~80 steps at 0.8 m/s,
@@ -255,7 +262,7 @@ void carry_history(const NeighbourList& previous, const std::vector<std::uint32_
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e)
-      list.history[e] = previous.pair_history(previous_index[i], previous_index[list.partner[e]]);
+      list.history[e] = stored_pair_history(previous, previous_index[i], previous_index[list.partner[e]]);
 }
 
 void rebuild_neighbour_list(Particles& p, const Box& box, double skin, NeighbourList& list,
@@ -293,7 +300,7 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
   if (carried)
     carry_history(previous, bins.order, list);
   else
-    std::fill(list.history.begin(), list.history.end(), ContactHistory{});
+    std::fill(list.history.begin(), list.history.end(), PackedHistory{});
   copy_positions(p.position, list.position_at_build);
   new_to_old = std::move(bins.order);
 }

@@ -122,7 +122,7 @@ PairCompaction compact_rows(const PairCompactInput& in, std::uint32_t begin, std
   const double* const radius = in.radius;
   const std::uint32_t* const partner = in.partner;
   const std::uint32_t* const row_start = in.row_start;
-  const ContactHistory* const history = in.history;
+  const PackedHistory* const history = in.history;
   const std::uint32_t e0 = row_start[begin], entries = row_start[end] - e0;
   std::uint32_t* const row_of = out.row_of_entry;     // [e - e0]
   std::uint32_t* const kept_before = out.kept_before; // [e - e0]: entries kept before e

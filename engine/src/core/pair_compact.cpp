@@ -24,7 +24,7 @@ PairCompaction compact_rows(const PairCompactInput& in, std::uint32_t begin, std
   const double* const radius = in.radius;
   const std::uint32_t* const partner = in.partner;
   const std::uint32_t* const row_start = in.row_start;
-  const ContactHistory* const history = in.history;
+  const PackedHistory* const history = in.history;
   std::uint32_t *const first = out.first, *const second = out.second;
   std::uint32_t *const entry = out.entry, *const pair = out.pair, *const separated = out.separated;
   double *const dx = out.dx, *const dy = out.dy, *const dz = out.dz;

@@ -29,13 +29,12 @@
 
 namespace dosator::pair_detail {
 
-// The history is gathered as doubles at these offsets (in doubles) of a 5-double record: the spring,
-// delta_max, and the 8 bytes that begin with the `sliding` flag (its low byte; the rest is padding).
+// The history is gathered as the four doubles of a PackedHistory record (core/packed_history.hpp): the
+// spring, and delta_max with the `sliding` flag in its sign bit.
 static_assert(sizeof(Vec3) == 3 * sizeof(double));
-static_assert(sizeof(ContactHistory) == 5 * sizeof(double));
-static_assert(offsetof(ContactHistory, delta_max) == 3 * sizeof(double));
-static_assert(offsetof(ContactHistory, sliding) == 4 * sizeof(double));
-inline constexpr int history_stride = 5;
+static_assert(sizeof(PackedHistory) == 4 * sizeof(double));
+static_assert(offsetof(PackedHistory, delta_max_sliding) == 3 * sizeof(double));
+inline constexpr int history_stride = 4;
 
 template <class T>
 using IndexOf = typename T::Target::Index;
@@ -95,44 +94,49 @@ Vec3Of<T> gather3(const Vec3* base, const IndexOf<T>& index3) {
   return {T(r[0]), T(r[1]), T(r[2])};
 }
 
+// unpack (packed_history.hpp) in lanes: delta_max = the record's fourth double without its sign bit,
+// sliding = that sign bit.
 template <class T>
-ContactHistoryOf<T> gather_history(const ContactHistory* history, const IndexOf<T>& entry5) {
-  const auto r = load_records<T, history_stride>(&history->spring.x, entry5);
+ContactHistoryOf<T> gather_history(const PackedHistory* history, const IndexOf<T>& entry4) {
+  const auto r = load_records<T, history_stride>(&history->spring.x, entry4);
+  using Bits = typename T::Bits;
+  const Bits sign = (Bits{} + 1) << 63;
+  const Bits packed = std::bit_cast<Bits>(r[3]);
   ContactHistoryOf<T> h;
   h.spring = {T(r[0]), T(r[1]), T(r[2])};
-  h.delta_max = T(r[3]);
-  using Bits = typename T::Bits;
-  const Bits flag = std::bit_cast<Bits>(r[4]) & (Bits{} + 0xff);
-  h.sliding.bits = flag != Bits{};
+  h.delta_max = T(std::bit_cast<typename T::Vector>(packed & ~sign));
+  h.sliding.bits = (packed & sign) != Bits{};
   return h;
 }
 
+// pack in lanes: delta_max (>= 0, so its sign bit is clear) with the sign bit set where sliding.
 template <class T>
-void scatter_history(ContactHistory* history, const IndexOf<T>& entry5, const ContactHistoryOf<T>& h) {
+void scatter_history(PackedHistory* history, const IndexOf<T>& entry4, const ContactHistoryOf<T>& h) {
   using Bits = typename T::Bits;
-  // sliding = 1 in the low byte, the padding bytes after it zero.
-  store_records<T, history_stride>(&history->spring.x, entry5,
-                                   {h.spring.x.v, h.spring.y.v, h.spring.z.v, h.delta_max.v,
-                                    std::bit_cast<typename T::Vector>(h.sliding.bits & (Bits{} + 1))});
+  const Bits sign = (Bits{} + 1) << 63;
+  const Bits packed = std::bit_cast<Bits>(h.delta_max.v) | (h.sliding.bits & sign);
+  store_records<T, history_stride>(
+      &history->spring.x, entry4,
+      {h.spring.x.v, h.spring.y.v, h.spring.z.v, std::bit_cast<typename T::Vector>(packed)});
 }
 
 // The contacts k0 .. k0 + W of `c`: the fused loop's body. Lanes with another pair table entry than lane 0
 // (several materials) are evaluated again with theirs; the kinematics do not depend on it.
 template <class T, class Law>
-void evaluate_batch(const PairContacts& c, const PairParticles& p, ContactHistory* history,
+void evaluate_batch(const PairContacts& c, const PairParticles& p, PackedHistory* history,
                     const typename Law::Parameters* table, double dt, std::size_t k0) {
   using lane::sqrt;
   using Index = IndexOf<T>;
   const Index i1 = load_index<T>(c.first + k0), j1 = load_index<T>(c.second + k0);
   const Index i3 = i1 * 3u, j3 = j1 * 3u;
-  const Index e5 = load_index<T>(c.entry + k0) * static_cast<std::uint32_t>(history_stride);
+  const Index e4 = load_index<T>(c.entry + k0) * static_cast<std::uint32_t>(history_stride);
   const Vec3Of<T> d{load<T>(c.dx + k0), load<T>(c.dy + k0), load<T>(c.dz + k0)};
   const T ri(load<T>(c.ri + k0)), rj(load<T>(c.rj + k0)); // the compaction's (read there already)
   const PairKinematicsOf<T> k = pair_kinematics_of<T>(
       d, sqrt(dot(d, d)), ri, rj, T(T::Target::gather(p.mass, i1)), T(T::Target::gather(p.mass, j1)),
       gather3<T>(p.velocity, i3), gather3<T>(p.angular_velocity, i3), gather3<T>(p.velocity, j3),
       gather3<T>(p.angular_velocity, j3));
-  const ContactHistoryOf<T> h0 = gather_history<T>(history, e5);
+  const ContactHistoryOf<T> h0 = gather_history<T>(history, e4);
   // One law evaluation per distinct pair table entry of the batch (one in a one-material bed), written
   // with one call site so that the law inlines.
   const Index pair = c.pair == nullptr ? Index{} : load_index<T>(c.pair + k0);
@@ -162,12 +166,12 @@ void evaluate_batch(const PairContacts& c, const PairParticles& p, ContactHistor
   store(c.tjx + k0, tj.x);
   store(c.tjy + k0, tj.y);
   store(c.tjz + k0, tj.z);
-  scatter_history<T>(history, e5, h);
+  scatter_history<T>(history, e4, h);
 }
 
 // Every contact of `c`, W at a time (the padding fills the last batch).
 template <class T, class Law>
-void evaluate_contacts(const PairContacts& c, const PairParticles& p, ContactHistory* history,
+void evaluate_contacts(const PairContacts& c, const PairParticles& p, PackedHistory* history,
                        const void* table, double dt) {
   static_assert(T::width <= static_cast<int>(pair_padding));
   const auto* t = static_cast<const typename Law::Parameters*>(table);

@@ -296,17 +296,19 @@ struct FusedRows {
       const double rj = p.radius[j];
       const double sum_r = ri + rj;
       const double dist2 = dot(d, d);
-      ContactHistory& h = list.history[e];
+      PackedHistory& stored = list.history[e];
       const double reach = sum_r + range; // range 0: sum_r, bit for bit
       if (dist2 >= reach * reach) {
-        h = ContactHistory{}; // the pair separated: history is dropped
+        stored = PackedHistory{}; // the pair separated: history is dropped
         apart(e);
         continue;
       }
       touching += range > 0.0 ? static_cast<std::size_t>(!(dist2 >= sum_r * sum_r)) : 1; // touching alone
       const PairKinematics k = pair_kinematics(d, std::sqrt(dist2), ri, rj, mi, p.mass[j], vi, wi,
                                                p.velocity[j], p.angular_velocity[j]);
+      ContactHistory h = unpack(stored);
       const ContactForce c = Law::evaluate(k, table[row_material + p.material[j]], h, dt);
+      stored = pack(h);
       const Vec3 lever = cross(k.normal, c.tangential); // torque_i = -r_i n x F_t, torque_j = -r_j n x F_t
       fi += c.force;
       ti -= ri * lever;
@@ -500,7 +502,7 @@ PairContacts Simulation::compact(std::uint32_t begin, std::uint32_t end, const V
       one_entry && pair_kernels_.compact != nullptr ? pair_kernels_.compact : &compact_rows_scalar;
   const PairCompaction r = compactor(in, begin, end, scratch.compact_arrays());
   for (std::uint32_t a = 0; a < r.apart; ++a)
-    list.history[scratch.separated[a]] = ContactHistory{}; // the pair separated: history is dropped
+    list.history[scratch.separated[a]] = PackedHistory{}; // the pair separated: history is dropped
   pad_contacts(scratch, r.kept);
   c.count = r.kept;
   c.touching = r.touching;

@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <type_traits>
 
@@ -47,11 +49,12 @@ void write_history_rows(const h5::Group& g, std::size_t rows, const Visit& visit
   });
 }
 
-// A neighbour list's histories: every row.
-void write_history(const h5::Group& g, const std::vector<ContactHistory>& h) {
+// A neighbour list's histories: every row, in the columns of ContactHistory (the file does not depend on
+// the list's packed form, core/packed_history.hpp).
+void write_history(const h5::Group& g, const std::vector<PackedHistory>& h) {
   write_history_rows(g, h.size(), [&](std::size_t first, std::size_t count, const auto& f) {
     for (std::size_t i = first; i < first + count; ++i)
-      f(i, h[i]);
+      f(i, unpack(h[i]));
   });
 }
 
@@ -155,14 +158,30 @@ void read_history_column(const h5::Group& g, const char* name, std::size_t rows,
   d.read_blocks<T>(each);
 }
 
-// A neighbour list's histories, column by column into them.
-std::vector<ContactHistory> read_history(const h5::Group& g) {
-  std::vector<ContactHistory> h(history_rows(g));
+// The columns' values the list's packed form (core/packed_history.hpp) cannot hold: a delta_max with its
+// sign bit set (below zero, or -0.0), no state the laws write, refused naming the row. Other columns: any.
+template <class T>
+void check_column(const h5::Group&, std::size_t, const T&) {}
+void check_column(const h5::Group& g, std::size_t row, double delta_max) {
+  if (!std::signbit(delta_max)) return;
+  std::ostringstream msg;
+  msg.precision(17);
+  msg << "delta_max[" << row << "] = " << delta_max << " is negative (the largest overlap so far is >= 0)";
+  g.fail(msg.str());
+}
+
+// A neighbour list's histories, column by column into their packed form (exact: packed_history.hpp).
+std::vector<PackedHistory> read_history(const h5::Group& g) {
+  std::vector<PackedHistory> h(history_rows(g));
   for_each_history_column([&](const char* name, auto member) {
     using T = MemberType<decltype(member)>;
     read_history_column<T>(g, name, h.size(), [&](std::size_t first, const std::vector<T>& block) {
-      for (std::size_t k = 0; k < block.size(); ++k)
-        h[first + k].*member = block[k];
+      for (std::size_t k = 0; k < block.size(); ++k) {
+        check_column(g, first + k, block[k]);
+        ContactHistory u = unpack(h[first + k]);
+        u.*member = block[k];
+        h[first + k] = pack(u);
+      }
     });
   });
   h5::release_free_memory(); // HDF5's chunk buffers of these reads: not resident beside the next ones

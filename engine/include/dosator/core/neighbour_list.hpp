@@ -7,6 +7,7 @@
 #pragma once
 #include "dosator/contact/kinematics.hpp"
 #include "dosator/core/box.hpp"
+#include "dosator/core/packed_history.hpp"
 #include "dosator/core/particles.hpp"
 
 #include <cstdint>
@@ -19,7 +20,7 @@ struct NeighbourList {
   // CSR rows: partners of particle i are partner[row_start[i] .. row_start[i+1]).
   std::vector<std::uint32_t> row_start;
   std::vector<std::uint32_t> partner;
-  std::vector<ContactHistory> history; // aligned with `partner`
+  std::vector<PackedHistory> history; // aligned with `partner` (core/packed_history.hpp)
   // Particles of slab s are the index range [slab_start[s], slab_start[s+1]) after sorting.
   std::vector<std::uint32_t> slab_start;
   std::vector<Vec3> position_at_build;

@@ -8,6 +8,7 @@
 #pragma once
 #include "dosator/contact/kinematics.hpp"
 #include "dosator/contact/laws.hpp"
+#include "dosator/core/packed_history.hpp"
 #include "dosator/core/vec3.hpp"
 
 #include <array>
@@ -49,7 +50,7 @@ struct PairParticles {
 
 // Evaluates every contact of `contacts` with the pair table `table` (a const Law::Parameters*).
 using PairEvaluator = void (*)(const PairContacts& contacts, const PairParticles& particles,
-                               ContactHistory* history, const void* table, double dt);
+                               PackedHistory* history, const void* table, double dt);
 
 // What pass (1) writes, as plain pointers into a PairScratch (the per-instruction-set units use no
 // std::vector: nothing of theirs may be an inline function the baseline code could link, lanes.hpp).
@@ -77,7 +78,7 @@ struct PairCompactInput {
   std::size_t materials = 1;
   const std::uint32_t* partner = nullptr;
   const std::uint32_t* row_start = nullptr;
-  const ContactHistory* history = nullptr; // prefetched, not read
+  const PackedHistory* history = nullptr;  // prefetched, not read
   std::uint32_t last_entry = 0;            // the list's last entry (prefetches stay inside the list)
   Vec3 half, full;                         // minimum_image (box.hpp)
   double range = 0.0; // reach beyond touching (cohesion, law_traits.hpp); 0: touching pairs alone
