@@ -5,7 +5,7 @@
 
 #include <cmath>
 #include <numbers>
-#include <tuple>
+#include <type_traits>
 
 namespace dosator {
 
@@ -33,19 +33,45 @@ std::size_t Particles::add(const Vec3& x, double r, double density, std::uint16_
   return i;
 }
 
+namespace {
+// Particles::permute moves the arrays of these element types; a field of another type would stay unsorted.
+template <class V>
+constexpr bool permuted_type =
+    std::is_same_v<V, std::vector<Vec3>> || std::is_same_v<V, std::vector<double>> ||
+    std::is_same_v<V, std::vector<std::uint16_t>> || std::is_same_v<V, std::vector<std::uint64_t>>;
+consteval std::size_t permuted_fields() {
+  std::size_t n = 0;
+  const Particles p{};
+  p.for_each_field(
+      [&n](const char*, const char*, const auto& v) { n += permuted_type<std::decay_t<decltype(v)>>; });
+  return n;
+}
+static_assert(permuted_fields() == Particles::field_count,
+              "a Particles field's type is not in permute's passes");
+} // namespace
+
 void Particles::permute(const std::vector<std::uint32_t>& new_to_old) {
-  // One scratch array per element type, reused: after a swap it holds the previous array's storage.
-  std::tuple<std::vector<Vec3>, std::vector<double>, std::vector<std::uint16_t>, std::vector<std::uint64_t>>
-      scratch;
-  for_each_field([&](const char*, const char*, auto& values) {
-    auto& out = std::get<std::decay_t<decltype(values)>>(scratch);
-    const std::size_t n = new_to_old.size();
-    out.resize(n);
+  // One pass per element type, each with one scratch array that after a swap holds the previous array's
+  // storage, freed before the next type's pass: beside the particles the rebuild holds the largest element
+  // type's scratch (24 B per particle for a Vec3), not one per type at once (42 B). The rebuild's memory
+  // peak includes it (bench/RESULTS.md, "32-byte histories").
+  const auto pass = [&]<class T>(std::type_identity<T>) {
+    std::vector<T> out;
+    for_each_field([&](const char*, const char*, auto& values) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(values)>, std::vector<T>>) {
+        const std::size_t n = new_to_old.size();
+        out.resize(n);
 #pragma omp parallel for schedule(static) // a plain gather: the same values for any split
-    for (std::size_t k = 0; k < n; ++k)
-      out[k] = values[new_to_old[k]];
-    values.swap(out);
-  });
+        for (std::size_t k = 0; k < n; ++k)
+          out[k] = values[new_to_old[k]];
+        values.swap(out);
+      }
+    });
+  };
+  pass(std::type_identity<Vec3>{});
+  pass(std::type_identity<double>{});
+  pass(std::type_identity<std::uint16_t>{});
+  pass(std::type_identity<std::uint64_t>{});
 }
 
 } // namespace dosator
