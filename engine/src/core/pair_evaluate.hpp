@@ -25,6 +25,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <type_traits>
 
 namespace dosator::pair_detail {
@@ -100,7 +101,7 @@ template <class T>
 ContactHistoryOf<T> gather_history(const PackedHistory* history, const IndexOf<T>& entry4) {
   const auto r = load_records<T, history_stride>(&history->spring.x, entry4);
   using Bits = typename T::Bits;
-  const Bits sign = (Bits{} + 1) << 63;
+  const Bits sign = Bits{} + std::numeric_limits<std::int64_t>::min(); // the sign bit of each lane
   const Bits packed = std::bit_cast<Bits>(r[3]);
   ContactHistoryOf<T> h;
   h.spring = {T(r[0]), T(r[1]), T(r[2])};
@@ -113,7 +114,7 @@ ContactHistoryOf<T> gather_history(const PackedHistory* history, const IndexOf<T
 template <class T>
 void scatter_history(PackedHistory* history, const IndexOf<T>& entry4, const ContactHistoryOf<T>& h) {
   using Bits = typename T::Bits;
-  const Bits sign = (Bits{} + 1) << 63;
+  const Bits sign = Bits{} + std::numeric_limits<std::int64_t>::min(); // the sign bit of each lane
   const Bits packed = std::bit_cast<Bits>(h.delta_max.v) | (h.sliding.bits & sign);
   store_records<T, history_stride>(
       &history->spring.x, entry4,

@@ -48,30 +48,33 @@ consteval std::size_t permuted_fields() {
 }
 static_assert(permuted_fields() == Particles::field_count,
               "a Particles field's type is not in permute's passes");
+
+// The arrays of element type T in new_to_old's order, one scratch array for all of them: after a swap it
+// holds the previous array's storage. Freed on return.
+template <class T>
+void permute_arrays_of(Particles& p, const std::vector<std::uint32_t>& new_to_old) {
+  std::vector<T> out;
+  p.for_each_field([&](const char*, const char*, auto& values) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(values)>, std::vector<T>>) {
+      const std::size_t n = new_to_old.size();
+      out.resize(n);
+#pragma omp parallel for schedule(static) // a plain gather: the same values for any split
+      for (std::size_t k = 0; k < n; ++k)
+        out[k] = values[new_to_old[k]];
+      values.swap(out);
+    }
+  });
+}
 } // namespace
 
 void Particles::permute(const std::vector<std::uint32_t>& new_to_old) {
-  // One pass per element type, each with one scratch array that after a swap holds the previous array's
-  // storage, freed before the next type's pass: beside the particles the rebuild holds the largest element
-  // type's scratch (24 B per particle for a Vec3), not one per type at once (42 B). The rebuild's memory
-  // peak includes it (bench/RESULTS.md, "32-byte histories").
-  const auto pass = [&]<class T>(std::type_identity<T>) {
-    std::vector<T> out;
-    for_each_field([&](const char*, const char*, auto& values) {
-      if constexpr (std::is_same_v<std::decay_t<decltype(values)>, std::vector<T>>) {
-        const std::size_t n = new_to_old.size();
-        out.resize(n);
-#pragma omp parallel for schedule(static) // a plain gather: the same values for any split
-        for (std::size_t k = 0; k < n; ++k)
-          out[k] = values[new_to_old[k]];
-        values.swap(out);
-      }
-    });
-  };
-  pass(std::type_identity<Vec3>{});
-  pass(std::type_identity<double>{});
-  pass(std::type_identity<std::uint16_t>{});
-  pass(std::type_identity<std::uint64_t>{});
+  // One pass per element type, each scratch freed before the next type's: beside the particles the
+  // rebuild holds the largest element type's scratch (24 B per particle for a Vec3), not one per type at
+  // once (42 B). The rebuild's memory peak includes it (bench/RESULTS.md, "32-byte histories").
+  permute_arrays_of<Vec3>(*this, new_to_old);
+  permute_arrays_of<double>(*this, new_to_old);
+  permute_arrays_of<std::uint16_t>(*this, new_to_old);
+  permute_arrays_of<std::uint64_t>(*this, new_to_old);
 }
 
 } // namespace dosator
