@@ -28,6 +28,8 @@ struct HandList {
   std::vector<std::uint16_t> material;
   std::vector<std::uint32_t> row_start{0}, partner;
   std::vector<PackedHistory> history;
+  std::vector<Vec3> velocity, angular_velocity, force, torque; // prefetched only (PairPrefetch)
+  std::vector<double> mass;
   Vec3 half, full;
 };
 
@@ -71,10 +73,15 @@ HandList hand_list() {
     l.row_start.push_back(static_cast<std::uint32_t>(l.partner.size()));
   }
   l.history.assign(l.partner.size(), PackedHistory{});
+  for (auto* v : {&l.velocity, &l.angular_velocity, &l.force, &l.torque})
+    v->assign(n, Vec3{});
+  l.mass.assign(n, 1e-9);
   return l;
 }
 
-PairCompactInput input(const HandList& l, double range) {
+// later: with the later passes' arrays to prefetch (PairPrefetch), else none (the compactors then prefetch
+// only what they read: a null array indexed would be undefined behaviour, which the sanitizer build reports).
+PairCompactInput input(const HandList& l, double range, bool later) {
   return {l.position.data(),
           l.radius.data(),
           l.material.data(),
@@ -85,7 +92,10 @@ PairCompactInput input(const HandList& l, double range) {
           static_cast<std::uint32_t>(l.partner.size() - 1),
           l.half,
           l.full,
-          range};
+          range,
+          later ? PairPrefetch{l.velocity.data(), l.angular_velocity.data(), l.mass.data(), l.force.data(),
+                               l.torque.data()}
+                : PairPrefetch{}};
 }
 
 struct Compacted {
@@ -93,12 +103,12 @@ struct Compacted {
   PairScratch scratch;
 };
 
-Compacted run(PairCompactor compact, const HandList& l, double range, std::uint32_t begin,
-              std::uint32_t end) {
+Compacted run(PairCompactor compact, const HandList& l, double range, std::uint32_t begin, std::uint32_t end,
+              bool later = true) {
   Compacted c;
   c.scratch.reserve(l.row_start[end] - l.row_start[begin]);
   c.scratch.row_end.resize(end - begin);
-  c.result = compact(input(l, range), begin, end, c.scratch.compact_arrays());
+  c.result = compact(input(l, range, later), begin, end, c.scratch.compact_arrays());
   return c;
 }
 
@@ -171,10 +181,13 @@ TEST(PairCompaction, EveryPathsCompactorGivesTheScalarArrays) {
     if (kernels.compact == nullptr) continue;
     for (const double range : {0.0, 12e-6})
       for (const auto& [begin, end] : chunks) {
+        // Every other chunk without the later passes' prefetches, on the scalar side and the path's.
+        const bool later = (begin + end) % 2 == 0;
         const std::string what = kernels.description() + ", rows " + std::to_string(begin) + " .. " +
-                                 std::to_string(end) + ", range " + std::to_string(range);
-        const Compacted a = run(&compact_rows_scalar, l, range, begin, end);
-        const Compacted b = run(kernels.compact, l, range, begin, end);
+                                 std::to_string(end) + ", range " + std::to_string(range) +
+                                 (later ? "" : ", no later prefetches");
+        const Compacted a = run(&compact_rows_scalar, l, range, begin, end, later);
+        const Compacted b = run(kernels.compact, l, range, begin, end, later);
         ASSERT_EQ(a.result.kept, b.result.kept) << what;
         ASSERT_EQ(a.result.apart, b.result.apart) << what;
         EXPECT_EQ(a.result.touching, b.result.touching) << what;

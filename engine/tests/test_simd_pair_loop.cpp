@@ -204,6 +204,41 @@ TEST(SimdPairLoop, OneMaterialIsBitwiseTheScalarLoop) {
   }
 }
 
+// The later passes' prefetches: automatic above prefetch_later_bytes of pair data, on and off whatever the
+// size; DOSATOR_PREFETCH_LATER names the mode or is rejected by name; a small packing stays below the size.
+TEST(SimdPairLoop, PrefetchLaterChoiceAndEnvironment) {
+  EXPECT_FALSE(prefetches_later(PrefetchLater::automatic, prefetch_later_bytes));
+  EXPECT_TRUE(prefetches_later(PrefetchLater::automatic, prefetch_later_bytes + 1));
+  EXPECT_TRUE(prefetches_later(PrefetchLater::on, 0));
+  EXPECT_FALSE(prefetches_later(PrefetchLater::off, prefetch_later_bytes * 4));
+  EXPECT_EQ(prefetch_later_bytes, std::size_t{64} << 20); // the size bench/RESULTS.md gives reasons for
+  // The moving packing (3000 particles, rebuilds and separations within the steps) with and without them:
+  // a hint only, so the same bits.
+  std::unique_ptr<Simulation> off = packed(ContactModelKind::luding, SlipVariant::liggghts, PairPath::best);
+  std::unique_ptr<Simulation> on = packed(ContactModelKind::luding, SlipVariant::liggghts, PairPath::best);
+  EXPECT_FALSE(off->prefetches_later()) << "3000 particles are far below 64 MiB";
+  on->set_prefetch_later(PrefetchLater::on);
+  EXPECT_TRUE(on->prefetches_later());
+  off->run(300);
+  on->run(300);
+  EXPECT_GT(on->neighbour_list().builds, 1u);
+  EXPECT_EQ(test::differing_state(*on, *off), 0u);
+  ::setenv("DOSATOR_PREFETCH_LATER", "on", 1);
+  EXPECT_EQ(prefetch_later_from_environment(), PrefetchLater::on);
+  ::setenv("DOSATOR_PREFETCH_LATER", "off", 1);
+  EXPECT_EQ(prefetch_later_from_environment(), PrefetchLater::off);
+  ::setenv("DOSATOR_PREFETCH_LATER", "", 1);
+  EXPECT_EQ(prefetch_later_from_environment(), PrefetchLater::automatic);
+  ::setenv("DOSATOR_PREFETCH_LATER", "always", 1);
+  try {
+    (void)prefetch_later_from_environment();
+    ADD_FAILURE() << "DOSATOR_PREFETCH_LATER=always was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("DOSATOR_PREFETCH_LATER = 'always'"), std::string::npos) << e.what();
+  }
+  ::unsetenv("DOSATOR_PREFETCH_LATER");
+}
+
 // The path falls back to what the CPU runs, and DOSATOR_SIMD names a path or is rejected by name.
 TEST(SimdPairLoop, PathChoiceAndEnvironment) {
   const std::vector<PairPath> paths = available_pair_paths();

@@ -3,6 +3,7 @@
 // internal linkage, so everything instantiated here is private to this unit (lanes.hpp).
 #ifdef DOSATOR_PAIR_AVX2
 #include "pair_evaluate.hpp"
+#include "pair_prefetch.hpp"
 
 #include <immintrin.h>
 
@@ -132,7 +133,6 @@ PairCompaction compact_rows(const PairCompactInput& in, std::uint32_t begin, std
   const double* const radius = in.radius;
   const std::uint32_t* const partner = in.partner;
   const std::uint32_t* const row_start = in.row_start;
-  const PackedHistory* const history = in.history;
   const std::uint32_t e0 = row_start[begin], entries = row_start[end] - e0;
   std::uint32_t* const row_of = out.row_of_entry;     // [e - e0]
   std::uint32_t* const kept_before = out.kept_before; // [e - e0]: entries kept before e
@@ -148,18 +148,12 @@ PairCompaction compact_rows(const PairCompactInput& in, std::uint32_t begin, std
   const Vector lx = Vector{} + in.full.x, ly = Vector{} + in.full.y, lz = Vector{} + in.full.z;
   const Vector range = Vector{} + in.range;
   const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
-  constexpr std::uint32_t prefetch_ahead = 16; // entries (the scalar loop's distance)
-  const std::uint32_t last = in.last_entry;
   std::uint32_t n = 0, apart = 0;
   std::size_t touching = 0;
   for (std::uint32_t k = 0; k < entries; k += 4) {
     const std::uint32_t e = e0 + k;
-    for (std::uint32_t q = 0; q < 4; ++q) { // the scalar loop's prefetches
-      const std::uint32_t ahead = e + prefetch_ahead + q < last ? e + prefetch_ahead + q : last;
-      __builtin_prefetch(&position[partner[ahead]]);
-      __builtin_prefetch(&radius[partner[ahead]]);
-      __builtin_prefetch(&history[ahead], 1);
-    }
+    for (std::uint32_t q = 0; q < 4; ++q) // one entry's prefetches per lane (pair_prefetch.hpp)
+      pair_detail::prefetch_ahead<Target>(in, e + q);
     const std::uint32_t left = entries - k < 4 ? entries - k : 4;
     const __m128i valid = _mm_cmpgt_epi32(_mm_set1_epi32(static_cast<int>(left)), lane);
     // Lanes past the chunk: particle 0 (read, never kept).

@@ -2,9 +2,12 @@
 // compactor (pair_avx512.cpp) gives the bits of, and the compaction of every other path.
 #include "dosator/core/box.hpp"
 #include "dosator/core/pair_kernels.hpp"
+#include "pair_prefetch.hpp"
 
 namespace dosator {
 namespace {
+
+struct Scalar {}; // this unit's tag for pair_prefetch.hpp
 
 // Branch-free: every entry is written at the next position and kept by advancing the count, and its
 // number written at the next separated position, kept there by advancing the other count. Ranged: the
@@ -15,8 +18,6 @@ PairCompaction compact_rows(const PairCompactInput& in, std::uint32_t begin, std
   const std::size_t m = in.materials;
   std::uint32_t n = 0;
   const std::uint32_t first_entry = in.row_start[begin];
-  constexpr std::uint32_t prefetch_ahead = 16;
-  const std::uint32_t last = in.last_entry;
   const double range = in.range;
   std::size_t touching = 0;
   // The arrays as local pointers: fewer values for the loop to keep (it spilled its base pointers).
@@ -24,7 +25,6 @@ PairCompaction compact_rows(const PairCompactInput& in, std::uint32_t begin, std
   const double* const radius = in.radius;
   const std::uint32_t* const partner = in.partner;
   const std::uint32_t* const row_start = in.row_start;
-  const PackedHistory* const history = in.history;
   std::uint32_t *const first = out.first, *const second = out.second;
   std::uint32_t *const entry = out.entry, *const pair = out.pair, *const separated = out.separated;
   double *const dx = out.dx, *const dy = out.dy, *const dz = out.dz;
@@ -35,12 +35,7 @@ PairCompaction compact_rows(const PairCompactInput& in, std::uint32_t begin, std
     const auto row_material = static_cast<std::uint32_t>(m > 1 ? in.material[i] * m : 0);
     for (std::uint32_t e = row_start[i]; e < row_start[i + 1]; ++e) {
       const std::uint32_t j = partner[e];
-      // Software prefetches (the hardware does not follow the list's indirection): the position, radius
-      // and history of a partner some entries ahead (bench/RESULTS.md, "The partners' prefetches, again").
-      const std::uint32_t ahead = partner[e + prefetch_ahead < last ? e + prefetch_ahead : last];
-      __builtin_prefetch(&position[ahead]);
-      __builtin_prefetch(&radius[ahead]);
-      __builtin_prefetch(&history[e + prefetch_ahead < last ? e + prefetch_ahead : last], 1);
+      pair_detail::prefetch_ahead<Scalar>(in, e); // pair_prefetch.hpp
       const Vec3 d = minimum_image(xi - position[j], in.half, in.full);
       const double rj = radius[j];
       const double sum_r = ri + rj;

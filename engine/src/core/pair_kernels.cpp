@@ -124,6 +124,21 @@ PairPath pair_path_from_environment() {
                    "': must be one of on, off, auto, scalar, sse2, avx2, avx512");
 }
 
+bool prefetches_later(PrefetchLater mode, std::size_t bytes) {
+  return mode == PrefetchLater::on || (mode == PrefetchLater::automatic && bytes > prefetch_later_bytes);
+}
+
+PrefetchLater prefetch_later_from_environment() {
+  const char* value = std::getenv("DOSATOR_PREFETCH_LATER");
+  if (value == nullptr) return PrefetchLater::automatic;
+  const std::string_view v(value);
+  if (v.empty() || v == "auto") return PrefetchLater::automatic;
+  if (v == "on") return PrefetchLater::on;
+  if (v == "off") return PrefetchLater::off;
+  throw InputError("environment: DOSATOR_PREFETCH_LATER = '" + std::string(v) +
+                   "': must be one of on, off, auto");
+}
+
 PairContacts PairScratch::reserve(std::size_t n) {
   const std::size_t room = n + pair_padding;
   for (auto* v : {&first, &second, &entry, &pair, &separated, &row_of_entry, &kept_before})

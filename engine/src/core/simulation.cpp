@@ -476,6 +476,15 @@ void Simulation::store_gather_rows(std::uint32_t begin, std::uint32_t end, const
   block.count += static_cast<std::uint32_t>(contacts.count);
 }
 
+bool Simulation::prefetches_later() const {
+  std::size_t per_particle = 0; // bytes of one particle's entries in the particles' arrays
+  particles_.for_each_field(
+      [&per_particle](const char*, const char*, const auto& v) { per_particle += sizeof(v[0]); });
+  const std::size_t bytes = particles_.size() * per_particle +
+                            list_.partner.size() * (sizeof(list_.partner[0]) + sizeof(list_.history[0]));
+  return dosator::prefetches_later(prefetch_later_, bytes);
+}
+
 // Pass (1) over rows begin .. end (pair_kernels.hpp): the path's compactor where every pair uses one pair
 // table entry (the table pair_forces gets then begins there), else the scalar one with each contact's
 // entry; the separated pairs' histories are dropped and the padding repeats the last contact.
@@ -497,7 +506,10 @@ PairContacts Simulation::compact(std::uint32_t begin, std::uint32_t end, const V
                             static_cast<std::uint32_t>(list.partner.size() - 1),
                             half,
                             full,
-                            pair_range_};
+                            pair_range_,
+                            prefetches_later() ? PairPrefetch{p.velocity.data(), p.angular_velocity.data(),
+                                                              p.mass.data(), p.force.data(), p.torque.data()}
+                                               : PairPrefetch{}};
   const PairCompactor compactor =
       one_entry && pair_kernels_.compact != nullptr ? pair_kernels_.compact : &compact_rows_scalar;
   const PairCompaction r = compactor(in, begin, end, scratch.compact_arrays());

@@ -80,7 +80,8 @@ Simulation::State run_steps(const StepConfig& c, BedFile& bed, bool keep, StepRe
   r.particles = sim.particles().size();
   r.threads = omp_get_max_threads();
   r.skin = sim.neighbour_list().skin;
-  r.pair_loop = sim.pair_loop().description();
+  r.pair_loop = sim.pair_loop().description() +
+                (sim.prefetches_later() ? ", later passes' partner data prefetched" : "");
   r.parallel = sim.parallel_schedule().description();
   r.before = counts(sim);
 

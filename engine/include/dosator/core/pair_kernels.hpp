@@ -70,6 +70,18 @@ struct alignas(64) PairScratch {
   CompactArrays compact_arrays(); // the compaction's arrays (valid until the next reserve)
 };
 
+// The partners' data that passes (2) and (3) of a chunk read or write, which pass (1) prefetches (it reads
+// none of it): a row's partners in the next cell column lie a column of particles ahead, beyond the caches
+// once the particles' arrays outgrow the last level (bench/RESULTS.md, "The partners' data for all three
+// passes").
+struct PairPrefetch {
+  const Vec3* velocity = nullptr;         // pass (2), the evaluation
+  const Vec3* angular_velocity = nullptr; // pass (2)
+  const double* mass = nullptr;           // pass (2): m_eff
+  const Vec3* force = nullptr;            // pass (3), the accumulation: written
+  const Vec3* torque = nullptr;           // pass (3): written
+};
+
 // What pass (1), the compaction, reads: the particles, the neighbour list (rows of partners) and the box.
 struct PairCompactInput {
   const Vec3* position = nullptr;
@@ -82,7 +94,20 @@ struct PairCompactInput {
   std::uint32_t last_entry = 0;            // the list's last entry (prefetches stay inside the list)
   Vec3 half, full;                         // minimum_image (box.hpp)
   double range = 0.0; // reach beyond touching (cohesion, law_traits.hpp); 0: touching pairs alone
+  PairPrefetch later; // prefetched, not read: every array set, or all nullptr (not prefetched)
 };
+
+// Whether pass (1) prefetches the later passes' partner data too (PairPrefetch). They pay once the particles'
+// arrays and the list outgrow the last-level cache and cost a little below it (bench/RESULTS.md, "The
+// partners' data for all three passes": +37 % at 1e6 particles, -2 % at 42k), so automatic turns them on
+// above prefetch_later_bytes (a fixed size: a virtual machine's reported cache sizes are not the core's).
+enum class PrefetchLater { automatic, on, off };
+inline constexpr std::size_t prefetch_later_bytes = std::size_t{64} << 20;
+// The choice for pair data of `bytes` (the particles' arrays and the list's entries).
+bool prefetches_later(PrefetchLater mode, std::size_t bytes);
+// What DOSATOR_PREFETCH_LATER asks for: unset, "" or "auto" = automatic; "on"; "off". InputError naming the
+// variable and its value otherwise.
+PrefetchLater prefetch_later_from_environment();
 
 // Pass (1) over rows begin .. end into a PairScratch's arrays: the kept entries in list order in first,
 // second, entry, pair (materials > 1), dx, dy, dz, ri, rj; the running kept count after each row in row_end;

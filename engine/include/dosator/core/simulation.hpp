@@ -92,6 +92,11 @@ public:
   // the next step runs (automatic resolved for the current thread count and list) and its work units.
   void set_pair_schedule(PairSchedule schedule) { pair_schedule_ = schedule; }
   ParallelSchedule parallel_schedule() const;
+  // Whether the pair loop's compaction prefetches the later passes' partner data (pair_kernels.hpp,
+  // PrefetchLater): DOSATOR_PREFETCH_LATER when constructed, else what set_prefetch_later chose; automatic
+  // resolved for the current particles and list. A hint only: the results are bitwise the same either way.
+  void set_prefetch_later(PrefetchLater mode) { prefetch_later_ = mode; }
+  bool prefetches_later() const;
   // Bytes of the gather schedule's arrays (0 until a step has run it).
   std::size_t pair_gather_bytes() const { return pair_gather_.bytes(); }
 
@@ -194,6 +199,7 @@ private:
   std::vector<PairScratch> pair_scratch_; // one per OpenMP thread
   SlabPipeline slab_pipeline_;            // the slab schedule's loop (core/slab_pipeline.hpp)
   PairSchedule pair_schedule_ = pair_schedule_from_environment();
+  PrefetchLater prefetch_later_ = prefetch_later_from_environment();
   PairGather pair_gather_; // the gather schedule's index (rebuilt with the list) and pass A's output
   bool prepared_ = false;
   double time_ = 0.0;
