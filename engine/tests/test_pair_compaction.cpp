@@ -80,7 +80,7 @@ HandList hand_list() {
 }
 
 // later: with the later passes' arrays to prefetch (PairPrefetch), else none (the compactors then prefetch
-// only what they read: a null array indexed would be undefined behaviour, which the sanitizer build reports).
+// only what they read). Prefetches move no value, so both must give the same arrays.
 PairCompactInput input(const HandList& l, double range, bool later) {
   return {l.position.data(),
           l.radius.data(),
