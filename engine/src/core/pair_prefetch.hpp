@@ -4,10 +4,10 @@
 // The hardware does not follow the list's indirection, so pass (1) asks for a partner's data some entries
 // ahead: what it reads itself (position, radius, the entry's history) and what the chunk's later passes
 // read or write (PairPrefetch: velocity, angular velocity and mass for the evaluation, force and torque for
-// the accumulation). In cache (up to ~1e5 particles here) this changes nothing; beyond the last level the
-// partners of a row's next cell column come from memory, and without these prefetches every pass waited
-// for them (bench/RESULTS.md, "The partners' data for all three passes"). A prefetch is a hint only: no
-// value changes, so every path keeps its bits.
+// the accumulation) where the caller asks for them (PrefetchLater, pair_kernels.hpp): beyond the last-level
+// cache the partners of a row's next cell column come from memory, and without these every pass waited for
+// them; in cache they cost ~2 % (bench/RESULTS.md, "The partners' data for all three passes"). A prefetch is
+// a hint only: no value changes, so every path keeps its bits.
 #pragma once
 #include "dosator/core/pair_kernels.hpp"
 
