@@ -19,8 +19,9 @@
 //                                (overlap x normal) to both particles as the loop does. With
 //                                BM_ContactLaw it splits BM_PairLoop's time into law / geometry / scatter.
 //   BM_Rebuild/N/threads/carry   rebuild_neighbour_list at the engine's default skin (r_min / 4);
-//                                carry = 1 passes the previous list (history carried over, the path
-//                                Simulation takes), 0 a fresh one.
+//                                carry = 1 passes the previous list (zero histories carried over), 0 a
+//                                fresh one, 2 the previous list with a history on every touching pair and
+//                                a ListCarry lent: the path Simulation takes, the in-place carry timed.
 //
 // Counters (rates are per second of wall time): particle_steps/s, entries/s (list entries visited),
 // contacts/s (touching pairs evaluated), entries/particle, contacts/particle (touching pairs / N; the
@@ -250,6 +251,7 @@ void BM_Rebuild(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   const bool carry = state.range(2) != 0;
+  const bool histories = state.range(2) == 2;
   const Bed& b = bed(n);
   set_threads(threads);
   Particles p = b.particles;
@@ -257,8 +259,21 @@ void BM_Rebuild(benchmark::State& state) {
   NeighbourList list;
   std::vector<std::uint32_t> new_to_old;
   rebuild_neighbour_list(p, b.box, skin, list, new_to_old);
+  ListCarry lent;
+  std::size_t touching = 0;
+  if (histories) // the packing does not move, so the same pairs keep these through every rebuild
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+        const std::uint32_t j = list.partner[e];
+        const Vec3 d = minimum_image(p.position[i] - p.position[j], b.box.half_length(), b.box.full_length());
+        if (dot(d, d) >= (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j])) continue;
+        list.history[e] = PackedHistory{{1e-9, -2e-9, 0.0}, 1e-8};
+        ++touching;
+      }
   for (auto _ : state) {
-    if (carry) {
+    if (histories) {
+      rebuild_neighbour_list(p, b.box, skin, list, new_to_old, 0.0, &lent);
+    } else if (carry) {
       rebuild_neighbour_list(p, b.box, skin, list, new_to_old);
     } else {
       NeighbourList fresh;
@@ -271,6 +286,7 @@ void BM_Rebuild(benchmark::State& state) {
   state.counters["particles/s"] = benchmark::Counter(dn, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["entries/s"] = benchmark::Counter(entries, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["entries/particle"] = entries / dn;
+  if (histories) state.counters["carried/particle"] = static_cast<double>(touching) / dn;
   state.counters["bytes/particle"] = (particle_bytes(p) + list_bytes(list)) / dn;
 }
 
@@ -315,7 +331,7 @@ BENCHMARK(BM_PairGeometry)
     ->UseRealTime();
 BENCHMARK(BM_Rebuild)
     ->ArgNames({"N", "threads", "carry"})
-    ->ArgsProduct({{10000, 100000}, {1, 2}, {1}})
+    ->ArgsProduct({{10000, 100000}, {1, 2}, {1, 2}})
     ->Args({10000, 1, 0})
     ->Args({100000, 1, 0})
     ->Unit(benchmark::kMillisecond)

@@ -52,6 +52,10 @@ SCATTER = {
          "finals_mg": [10.156, 9.978],
          "what": "run 4 on two 8 mm beds (seed 8, one settled whole, one tiled 2 x 2 from a 4 mm cell; "
                  "validation/sensitivity/README.md, 'Tiled beds'), applied to the tall-bed runs (h = 10, 12.5 mm)"},
+        {"model": "luding", "runs": [2, 7],
+         "finals_mg": [5.6530, 5.6804, 5.8096],
+         "what": "run 2 on three 4.5 mm beds (seeds 8-10, dt 2e-7 s; validation/report/NOTES.md, "
+                 "run 2), applied to the h = 5 mm runs at 500 cph"},
     ],
 }
 

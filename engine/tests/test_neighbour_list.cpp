@@ -286,6 +286,54 @@ Box periodic_in_x_and_y() {
   return box;
 }
 
+// History by (id of the row's particle, id of its partner).
+using HistoryByIds = std::map<std::pair<std::uint64_t, std::uint64_t>, ContactHistory>;
+
+bool is_zero(const ContactHistory& h) {
+  return h.spring.x == 0.0 && h.spring.y == 0.0 && h.spring.z == 0.0 && h.delta_max == 0.0 && !h.sliding;
+}
+
+// Every listed pair's history as `list` and `p` hold them, by particle ids.
+HistoryByIds histories_by_ids(const NeighbourList& list, const Particles& p) {
+  HistoryByIds m;
+  for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
+    for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e)
+      m[{p.id[i], p.id[list.partner[e]]}] = unpack(list.history[e]);
+  return m;
+}
+
+struct CarryCounts {
+  std::size_t carried = 0, flipped = 0, fresh = 0;
+};
+
+// Checks that every entry of the rebuilt `list` holds the history its pair had `before` (by ids), negated
+// where the pair is now listed in its other particle's row, and zero for a pair that had none.
+void expect_carried(const NeighbourList& list, const Particles& p, const HistoryByIds& before,
+                    CarryCounts& n) {
+  for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
+    for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
+      const std::uint64_t a = p.id[i], b = p.id[list.partner[e]];
+      const ContactHistory h = unpack(list.history[e]);
+      const auto same = before.find({a, b}), other = before.find({b, a});
+      if (same != before.end() && !is_zero(same->second)) {
+        for (int c = 0; c < 3; ++c)
+          ASSERT_EQ(h.spring[c], same->second.spring[c]) << "entry " << e;
+        ASSERT_EQ(h.delta_max, same->second.delta_max);
+        ASSERT_EQ(h.sliding, same->second.sliding);
+        ++n.carried;
+      } else if (other != before.end() && !is_zero(other->second)) {
+        for (int c = 0; c < 3; ++c)
+          ASSERT_EQ(h.spring[c], -other->second.spring[c]) << "entry " << e;
+        ASSERT_EQ(h.delta_max, other->second.delta_max);
+        ASSERT_EQ(h.sliding, other->second.sliding);
+        ++n.flipped;
+      } else {
+        ASSERT_TRUE(is_zero(h)) << "entry " << e << ": a pair without a history before";
+        ++n.fresh;
+      }
+    }
+}
+
 } // namespace
 
 // Protects the rebuild that refills the list's arrays in place (and keeps the carried pairs in the caller's
@@ -298,28 +346,24 @@ TEST(NeighbourList, RebuildRefillsItsArraysInPlaceAndCarriesEveryHistory) {
   const Box box = periodic_in_x_and_y();
   const double skin = 1e-5;
   Particles p = random_particles(500, box, {0, 0, 8e-4}, 77);
-  NeighbourList list, carry;
+  NeighbourList list;
+  ListCarry carry;
   std::vector<std::uint32_t> new_to_old;
   rebuild_neighbour_list(p, box, skin, list, new_to_old, 0.0, &carry);
   Random rng(8);
-  std::size_t carried = 0, flipped = 0, fresh = 0, kept_storage = 0;
-  const auto zero = [](const ContactHistory& h) {
-    return h.spring.x == 0.0 && h.spring.y == 0.0 && h.spring.z == 0.0 && h.delta_max == 0.0 && !h.sliding;
-  };
+  CarryCounts counts;
+  std::size_t kept_storage = 0;
   for (int round = 0; round < 12; ++round) {
-    using Key = std::pair<std::uint64_t, std::uint64_t>;
-    std::map<Key, ContactHistory> before; // (id of the row's particle, id of its partner)
     for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
-      for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
-        ContactHistory h = unpack(list.history[e]);
+      for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e)
         if ((e + static_cast<std::uint32_t>(round)) % 3 == 0) { // a third get a history this round
+          ContactHistory h;
           h.spring = {1e-9 * (e + 1), -2e-9 * (i + 1), 3e-9};
           h.delta_max = 1e-8 * (round + 1);
           h.sliding = (e % 2) != 0;
           list.history[e] = pack(h);
-        }
-        before[{p.id[i], p.id[list.partner[e]]}] = h; // and the rest keep what earlier rounds gave them
-      }
+        } // and the rest keep what earlier rounds gave them
+    const HistoryByIds before = histories_by_ids(list, p);
     for (Vec3& x : p.position) // under half the skin: no pair is lost
       x += 0.45 * skin / std::sqrt(3.0) *
            Vec3{2 * rng.uniform() - 1, 2 * rng.uniform() - 1, 2 * rng.uniform() - 1};
@@ -334,37 +378,56 @@ TEST(NeighbourList, RebuildRefillsItsArraysInPlaceAndCarriesEveryHistory) {
     }
     std::size_t count = 0;
     ASSERT_EQ(list_pairs(list, p, count), brute_pairs(p, box, skin)) << "round " << round;
-    for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
-      for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e) {
-        const std::uint64_t a = p.id[i], b = p.id[list.partner[e]];
-        const ContactHistory h = unpack(list.history[e]);
-        const auto same = before.find({a, b}), other = before.find({b, a});
-        if (same != before.end() && !zero(same->second)) {
-          for (int c = 0; c < 3; ++c)
-            ASSERT_EQ(h.spring[c], same->second.spring[c]);
-          ASSERT_EQ(h.delta_max, same->second.delta_max);
-          ASSERT_EQ(h.sliding, same->second.sliding);
-          ++carried;
-        } else if (other != before.end() && !zero(other->second)) {
-          for (int c = 0; c < 3; ++c)
-            ASSERT_EQ(h.spring[c], -other->second.spring[c]);
-          ASSERT_EQ(h.delta_max, other->second.delta_max);
-          ASSERT_EQ(h.sliding, other->second.sliding);
-          ++flipped;
-        } else {
-          ASSERT_EQ(h.spring.x, 0.0);
-          ASSERT_EQ(h.spring.y, 0.0);
-          ASSERT_EQ(h.spring.z, 0.0);
-          ASSERT_EQ(h.delta_max, 0.0);
-          ASSERT_FALSE(h.sliding);
-          ++fresh;
-        }
-      }
+    expect_carried(list, p, before, counts);
+    if (HasFatalFailure()) return;
   }
-  EXPECT_GT(carried, 1000u);
-  EXPECT_GT(flipped, 0u) << "the rounds must swap some pair's order";
-  EXPECT_GT(fresh, 1000u);
+  EXPECT_GT(counts.carried, 1000u);
+  EXPECT_GT(counts.flipped, 0u) << "the rounds must swap some pair's order";
+  EXPECT_GT(counts.fresh, 1000u);
   EXPECT_GE(kept_storage, 6u) << "the arrays must stay in place once their size has settled";
+}
+
+// Protects the carry inside the list's own history array (bench/RESULTS.md, "The carry in place"): the
+// packing mirrored in x (pair distances unchanged) is sorted the other way round, so the rows move and many
+// kept records' new entries lie before them in the array, where a record moved without care overwrites one
+// not yet read. Every history must arrive at its pair (flipped where its row changed), pairs without one
+// must read zero, at 1 and 2 threads, and a good share of records must have moved back (else the case this
+// test exists for did not occur).
+TEST(NeighbourList, CarryInPlaceDeliversRecordsMovedBackAndForth) {
+  const Box box = periodic_in_x_and_y();
+  const double skin = 1e-5;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Particles p = random_particles(800, box, {0, 0, 8e-4}, 91);
+    NeighbourList list;
+    ListCarry carry;
+    std::vector<std::uint32_t> new_to_old;
+    rebuild_neighbour_list(p, box, skin, list, new_to_old, 0.0, &carry);
+    std::size_t with_history = 0;
+    for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
+      for (std::uint32_t e = list.row_start[i]; e < list.row_start[i + 1]; ++e)
+        if (e % 2 == 0) { // every second entry, so that the kept records are packed closer than the entries
+          ContactHistory h;
+          h.spring = {1e-9 * (e + 1), -3e-9 * (i + 1), 5e-10 * e};
+          h.delta_max = 1e-8 * (e + 1);
+          h.sliding = (e % 4) == 0;
+          list.history[e] = pack(h);
+          ++with_history;
+        }
+    const HistoryByIds before = histories_by_ids(list, p);
+    for (Vec3& x : p.position)
+      x.x = box.lo.x + box.hi.x - x.x;
+    rebuild_neighbour_list(p, box, skin, list, new_to_old, 0.0, &carry);
+    std::size_t count = 0;
+    ASSERT_EQ(list_pairs(list, p, count), brute_pairs(p, box, skin)) << threads << " thread(s)";
+    CarryCounts counts;
+    expect_carried(list, p, before, counts);
+    if (HasFatalFailure()) return;
+    EXPECT_GT(counts.carried + counts.flipped, 9 * with_history / 10) << "mirroring keeps the pairs listed";
+    EXPECT_GT(counts.flipped, with_history / 10) << threads << " thread(s)";
+    EXPECT_GT(carry.backward.size(), with_history / 4)
+        << threads << " thread(s), " << counts.carried << " carried, " << counts.flipped << " flipped";
+  }
 }
 
 // Protects a refused rebuild (a periodic axis shorter than 3 cutoffs): it throws before the list is touched,

@@ -196,7 +196,7 @@ struct HalfListSearch {
   }
 };
 
-// Fills row_start and partner for the sorted particles (history sized to match, not written: the caller
+// Fills row_start and partner for the sorted particles (history not touched: the caller sizes it and
 // carries or zeroes it): a counting pass, then a filling pass.
 void build_half_list(const HalfListSearch& search, std::size_t n, NeighbourList& list) {
   fit(list.row_start, n + 1);
@@ -208,8 +208,7 @@ void build_half_list(const HalfListSearch& search, std::size_t n, NeighbourList&
     list.row_start[i + 1] = count;
   }
   prefix_sum(list.row_start);
-  fit(list.partner, list.row_start[n]);
-  fit(list.history, list.row_start[n]); // every entry written by carry_history or zeroed by the caller
+  fit(list.partner, list.row_start[n]); // list.history: sized by the caller, which carries or zeroes it
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = list.row_start[i];
@@ -217,32 +216,135 @@ void build_half_list(const HalfListSearch& search, std::size_t n, NeighbourList&
   }
 }
 
-// The list reduced to its pairs with a history (touching, or touched since their last zeroing), in the same
-// rows and order: what carry_history reads of a previous list, since a pair it does not find reads as zero,
-// as the dropped pairs' histories are. A rebuild holds this while it refills the list's arrays.
-void pairs_with_history(const NeighbourList& l, NeighbourList& kept) {
+// Marks an entry that no kept record maps to (target) and a full-row search that found nothing.
+constexpr std::uint32_t no_entry = 0xFFFFFFFFu;
+
+// The list's records with a history (touching, or touched since their last zeroing) moved to the front of
+// list.history, in the same rows and order, their partners into c.target and their rows' CSR into
+// c.row_start: what the carry reads of the previous list, since a pair it does not find reads as zero, as the
+// dropped pairs' histories are. In place: each thread moves its static block of rows to the block's first
+// entry, then the blocks are moved down in order; a record's destination is never after its source and a
+// block's never reaches the next block's records, so no record is overwritten before it is read. Returns the
+// count of kept records.
+std::size_t keep_histories_in_place(NeighbourList& l, ListCarry& c) {
   const std::size_t n = l.row_start.size() - 1;
-  fit(kept.row_start, n + 1);
-  kept.row_start[0] = 0;
+  fit(c.row_start, n + 1);
+  c.row_start[0] = 0;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t count = 0;
     for (std::uint32_t e = l.row_start[i]; e < l.row_start[i + 1]; ++e)
       count += holds_history(l.history[e]) ? 1 : 0;
-    kept.row_start[i + 1] = count;
+    c.row_start[i + 1] = count;
   }
-  prefix_sum(kept.row_start);
-  fit(kept.partner, kept.row_start[n]);
-  fit(kept.history, kept.row_start[n]);
+  prefix_sum(c.row_start);
+  const std::size_t kept = c.row_start[n];
+  fit(c.target, kept);
+  // Allocated before the team starts: on the main thread's heap. Per block: its first row.
+  std::vector<std::size_t> block_row(static_cast<std::size_t>(std::max(omp_get_max_threads(), 1)) + 1, n);
+  std::size_t blocks = 1;
+  PackedHistory* h = l.history.data();
+#pragma omp parallel
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads()); // <= omp_get_max_threads()
+    const std::size_t begin = n * t / threads, end = n * (t + 1) / threads;
+    block_row[t] = begin;
+#pragma omp single nowait
+    blocks = threads;
+    std::uint32_t to = l.row_start[begin]; // this block's own first entry
+    for (std::size_t i = begin; i < end; ++i) {
+      std::uint32_t k = c.row_start[i];
+      for (std::uint32_t e = l.row_start[i]; e < l.row_start[i + 1]; ++e)
+        if (holds_history(h[e])) {
+          h[to++] = h[e];
+          c.target[k++] = l.partner[e];
+        }
+    }
+  }
+  for (std::size_t b = 0; b < blocks; ++b) { // serial: block b's destination may hold block b - 1's records
+    const std::size_t first = block_row[b], last = b + 1 < blocks ? block_row[b + 1] : n;
+    const PackedHistory* from = h + l.row_start[first];
+    PackedHistory* to = h + c.row_start[first]; // to <= from
+    if (to != from) std::copy(from, from + (c.row_start[last] - c.row_start[first]), to);
+  }
+  return kept;
+}
+
+// The entry of pair (a, b) in the list: in a's row with partner b, or in b's row with partner a (flipped
+// true); no_entry if not listed.
+std::uint32_t find_entry(const NeighbourList& l, std::uint32_t a, std::uint32_t b, bool& flipped) {
+  for (std::uint32_t e = l.row_start[a]; e < l.row_start[a + 1]; ++e)
+    if (l.partner[e] == b) {
+      flipped = false;
+      return e;
+    }
+  for (std::uint32_t e = l.row_start[b]; e < l.row_start[b + 1]; ++e)
+    if (l.partner[e] == a) {
+      flipped = true;
+      return e;
+    }
+  return no_entry;
+}
+
+// Each kept record's entry in the new list (c.target: its old partner in, its new entry out), the record
+// oriented for it: a pair found in its other particle's row now has its spring negated, the history-flip of
+// NeighbourList::pair_history. The same pairing as carry_history's search from the new entries: a pair is
+// listed once in each list.
+void find_targets(NeighbourList& list, ListCarry& c, const std::vector<std::uint32_t>& new_to_old) {
+  const std::size_t n = new_to_old.size();
+  fit(c.new_index, n);
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = kept.row_start[i];
-    for (std::uint32_t e = l.row_start[i]; e < l.row_start[i + 1]; ++e)
-      if (holds_history(l.history[e])) {
-        kept.partner[k] = l.partner[e];
-        kept.history[k++] = l.history[e];
-      }
+  for (std::size_t k = 0; k < n; ++k)
+    c.new_index[new_to_old[k]] = static_cast<std::uint32_t>(k);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t u = 0; u < n; ++u)
+    for (std::uint32_t k = c.row_start[u]; k < c.row_start[u + 1]; ++k) {
+      bool flipped = false;
+      c.target[k] = find_entry(list, c.new_index[u], c.new_index[c.target[k]], flipped);
+      if (c.target[k] != no_entry && flipped) list.history[k].spring = -list.history[k].spring;
+    }
+}
+
+// Moves kept record k (at list.history[k]) to its entry c.target[k] in place and zeroes every entry that
+// receives none. Records moving forward (target >= k) are moved from the last down, so each is read before
+// anything is written over it; the few moving back are set aside first and placed last.
+void place_kept(std::vector<PackedHistory>& history, ListCarry& c, std::size_t kept, std::size_t entries) {
+  fit(c.received, (entries + 63) / 64);
+  std::fill(c.received.begin(), c.received.end(), std::uint64_t{0});
+  const auto mark = [&](std::uint32_t e) { c.received[e / 64] |= std::uint64_t{1} << (e % 64); };
+  c.backward.clear();
+  for (std::size_t k = 0; k < kept; ++k)
+    if (c.target[k] != no_entry && c.target[k] < k) c.backward.emplace_back(c.target[k], history[k]);
+  for (std::size_t k = kept; k-- > 0;) {
+    const std::uint32_t e = c.target[k];
+    if (e == no_entry || e < k) continue;
+    history[e] = history[k];
+    mark(e);
   }
+  for (const auto& [e, record] : c.backward) {
+    history[e] = record;
+    mark(e);
+  }
+  const std::size_t words = c.received.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t w = 0; w < words; ++w) {
+    const std::size_t first = 64 * w, last = std::min(first + 64, entries);
+    for (std::size_t e = first; e < last; ++e)
+      if (((c.received[w] >> (e - first)) & 1u) == 0) history[e] = PackedHistory{};
+  }
+}
+
+// history resized to n with its first `keep` records kept (fit's policy otherwise: the storage stays where it
+// is large enough, else is replaced with room to spare, here by a copy of the kept records).
+void fit_keeping(std::vector<PackedHistory>& history, std::size_t n, std::size_t keep) {
+  if (history.capacity() < n) {
+    std::vector<PackedHistory> grown;
+    grown.reserve(n + n / 8);
+    grown.assign(history.begin(), history.begin() + static_cast<std::ptrdiff_t>(keep));
+    history.swap(grown);
+  }
+  history.resize(n);
 }
 
 // to = from, the copy in parallel (static: each thread writes the block of particles it owns).
@@ -266,7 +368,7 @@ void carry_history(const NeighbourList& previous, const std::vector<std::uint32_
 }
 
 void rebuild_neighbour_list(Particles& p, const Box& box, double skin, NeighbourList& list,
-                            std::vector<std::uint32_t>& new_to_old, double reach, NeighbourList* carry) {
+                            std::vector<std::uint32_t>& new_to_old, double reach, ListCarry* carry) {
   const std::size_t n = p.size();
   const double margin = skin + reach; // beyond R_i + R_j (reach 0: the skin, bit for bit)
   // Checked first (it throws for a short periodic axis), so that a refused rebuild leaves the list as it was.
@@ -283,12 +385,12 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
     new_to_old.clear();
     return;
   }
-  // Only the pairs with a history are carried over (into `carry`'s storage, kept by the caller between
-  // rebuilds); the list's own arrays are then refilled in place.
-  NeighbourList local;
-  NeighbourList& previous = carry != nullptr ? *carry : local;
+  // Only the pairs with a history are carried over, inside list.history (keep_histories_in_place); the
+  // index arrays that go with them are `carry`'s, kept by the caller between rebuilds.
+  ListCarry local;
+  ListCarry& c = carry != nullptr ? *carry : local;
   const bool carried = list.row_start.size() == n + 1;
-  if (carried) pairs_with_history(list, previous);
+  const std::size_t kept = carried ? keep_histories_in_place(list, c) : 0;
   grid.wrap(p.position); // periodic coordinates are continuous between builds
   // Spatial order, x slowest; the sort is stable, so the order is a pure function of the state.
   CellBins bins = grid.bin(p.position);
@@ -297,10 +399,16 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
   list.slab_start = slab_ranges(grid, slabs, bins.cell_start);
   build_half_list({p, grid, bins.cell_start, slabs > 1, box.half_length(), box.full_length(), margin}, n,
                   list);
-  if (carried)
-    carry_history(previous, bins.order, list);
-  else
+  const std::size_t entries = list.row_start[n];
+  fit_keeping(list.history, std::max(entries, kept), kept);
+  if (carried) {
+    find_targets(list, c, bins.order);
+    place_kept(list.history, c, kept, entries);
+  } else {
+    c.backward.clear();
     std::fill(list.history.begin(), list.history.end(), PackedHistory{});
+  }
+  list.history.resize(entries);
   copy_positions(p.position, list.position_at_build);
   new_to_old = std::move(bins.order);
 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <malloc.h>
 #include <sys/resource.h>
 
 namespace dosator {
@@ -50,8 +51,15 @@ void memory_phase(const char* name) {
   static const bool enabled =
       std::getenv("DOSATOR_MEMORY_PHASES") != nullptr; // NOLINT(concurrency-mt-unsafe)
   if (!enabled) return;
-  std::fprintf(stderr, "memory phase %s: rss %.1f MB, peak %.1f MB\n", name, status_bytes("VmRSS:") * 1e-6,
-               status_bytes("VmHWM:") * 1e-6);
+  // glibc's count of the heap: bytes allocated and bytes free in its arenas (free chunks may stay resident),
+  // and bytes in chunks of their own (mmap), so that the resident set can be read against the live heap.
+  const struct mallinfo2 m = ::mallinfo2();
+  std::fprintf(stderr,
+               "memory phase %s: rss %.1f MB, peak %.1f MB; heap in use %.1f MB (%.1f MB mmapped), free in "
+               "the arenas %.1f MB\n",
+               name, status_bytes("VmRSS:") * 1e-6, status_bytes("VmHWM:") * 1e-6,
+               static_cast<double>(m.uordblks + m.hblkhd) * 1e-6, static_cast<double>(m.hblkhd) * 1e-6,
+               static_cast<double>(m.fordblks) * 1e-6);
 }
 
 } // namespace dosator

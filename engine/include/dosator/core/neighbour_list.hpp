@@ -43,18 +43,33 @@ struct NeighbourList {
   ContactHistory pair_history(std::uint32_t i, std::uint32_t j) const;
 };
 
+// What a rebuild keeps between calls to carry the histories over inside the list's own history array
+// (rebuild_neighbour_list): the records with a history are moved to the array's front, then each to its
+// entry in the new list, so no second array of histories is held (bench/RESULTS.md, "The carry in place").
+// About 17 B per particle instead of the 94 B of a copy of the carried pairs.
+struct ListCarry {
+  std::vector<std::uint32_t> row_start; // kept records of old row i: [row_start[i], row_start[i + 1])
+  std::vector<std::uint32_t> target;    // per kept record: its old partner, then its new entry (or none)
+  std::vector<std::uint32_t> new_index; // particle k of the previous order is particle new_index[k] now
+  std::vector<std::uint64_t> received;  // one bit per new entry: a kept record was placed there
+  // Kept records whose new entry lies before them (e.g. a particle wrapped across the periodic x ends);
+  // after a rebuild, those of that rebuild.
+  std::vector<std::pair<std::uint32_t, PackedHistory>> backward;
+};
+
 // Default Verlet skin: a quarter of the smallest radius (0 without particles).
 double default_skin(const std::vector<double>& radius);
 
 // Sorts particles spatially (cell order, x slowest) and rebuilds `list` for the sorted order, carrying
 // the history of every pair still listed over from the previous list. `new_to_old` receives the
 // permutation applied to the particles (callers permute per-particle state of their own with it).
-// `list`'s arrays are refilled in place; `carry` (optional) lends the storage for the pairs carried over,
-// so that a caller that rebuilds often allocates nothing once the sizes have settled.
+// `list`'s arrays are refilled in place, the histories carried inside `list.history` itself; `carry`
+// (optional) lends the rebuild's index arrays, so that a caller that rebuilds often allocates nothing once
+// the sizes have settled.
 // Throws InputError if a periodic axis is shorter than 3 cutoffs (2 R_max + reach + skin).
 void rebuild_neighbour_list(Particles& particles, const Box& box, double skin, NeighbourList& list,
                             std::vector<std::uint32_t>& new_to_old, double reach = 0.0,
-                            NeighbourList* carry = nullptr);
+                            ListCarry* carry = nullptr);
 
 // Sets the history of every pair of `list` to that of the same pair in `previous` (zero if not listed
 // there), oriented as in `list`. Particle k of `list` is particle previous_index[k] of `previous`.

@@ -159,7 +159,7 @@ private:
   std::vector<Material> materials_;
   Particles particles_;
   NeighbourList list_;
-  NeighbourList list_carry_; // storage of the pairs a rebuild carries over, kept (rebuild_neighbour_list)
+  ListCarry list_carry_; // the rebuild's index arrays for the carried histories (rebuild_neighbour_list)
   std::vector<std::unique_ptr<Wall>> walls_;
   std::vector<WallHistories> wall_history_; // [wall]: only particles touching the wall hold an entry
   std::vector<std::size_t> wall_slot_base_;

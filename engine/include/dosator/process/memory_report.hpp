@@ -19,8 +19,9 @@ std::string peak_memory_line(std::size_t particles);
 // hold both.
 void release_free_memory();
 
-// With DOSATOR_MEMORY_PHASES set (any value): one line on stderr, "memory phase <name>: rss X MB, peak Y MB"
-// (VmRSS and VmHWM of /proc/self/status). Nothing otherwise; a debugging aid, not an output.
+// With DOSATOR_MEMORY_PHASES set (any value): one line on stderr, "memory phase <name>: rss X MB, peak Y MB;
+// heap in use Z MB (M MB mmapped), free in the arenas F MB" (VmRSS and VmHWM of /proc/self/status, glibc's
+// mallinfo2). Nothing otherwise; a debugging aid, not an output.
 void memory_phase(const char* name);
 
 } // namespace dosator
