@@ -46,7 +46,7 @@ struct NeighbourList {
 // What a rebuild keeps between calls to carry the histories over inside the list's own history array
 // (rebuild_neighbour_list): the records with a history are moved to the array's front, then each to its
 // entry in the new list, so no second array of histories is held (bench/RESULTS.md, "The carry in place").
-// About 17 B per particle instead of the 94 B of a copy of the carried pairs.
+// About 18 B per particle instead of the 94 B of a copy of the carried pairs.
 struct ListCarry {
   std::vector<std::uint32_t> row_start; // kept records of old row i: [row_start[i], row_start[i + 1])
   std::vector<std::uint32_t> target;    // per kept record: its old partner, then its new entry (or none)
