@@ -1,6 +1,7 @@
 #include "dosator/core/pair_gather.hpp"
 
 #include "dosator/error.hpp"
+#include "environment_choice.hpp"
 
 #include <algorithm>
 #include <array>
@@ -13,14 +14,9 @@
 namespace dosator {
 
 PairSchedule pair_schedule_from_environment() {
-  const char* value = std::getenv("DOSATOR_PAIR_SCHEDULE");
-  if (value == nullptr) return PairSchedule::automatic;
-  const std::string_view v(value);
-  if (v.empty() || v == "auto") return PairSchedule::automatic;
-  if (v == "slabs") return PairSchedule::slabs;
-  if (v == "gather") return PairSchedule::gather;
-  throw InputError("environment: DOSATOR_PAIR_SCHEDULE = '" + std::string(v) +
-                   "': must be one of slabs, gather, auto");
+  return environment_choice(
+      "DOSATOR_PAIR_SCHEDULE", PairSchedule::automatic,
+      {{"slabs", PairSchedule::slabs}, {"gather", PairSchedule::gather}, {"auto", PairSchedule::automatic}});
 }
 
 std::string ParallelSchedule::description() const {

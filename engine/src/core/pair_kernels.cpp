@@ -2,6 +2,7 @@
 
 #include "dosator/contact/laws.hpp"
 #include "dosator/error.hpp"
+#include "environment_choice.hpp"
 
 #include <cstdlib>
 #include <string_view>
@@ -112,16 +113,14 @@ std::string PairKernels::description() const {
 }
 
 PairPath pair_path_from_environment() {
-  const char* value = std::getenv("DOSATOR_SIMD");
-  if (value == nullptr) return PairPath::best;
-  const std::string_view v(value);
-  if (v.empty() || v == "on" || v == "auto") return PairPath::best;
-  if (v == "off" || v == "scalar") return PairPath::scalar;
-  if (v == "sse2") return PairPath::sse2;
-  if (v == "avx2") return PairPath::avx2;
-  if (v == "avx512") return PairPath::avx512;
-  throw InputError("environment: DOSATOR_SIMD = '" + std::string(v) +
-                   "': must be one of on, off, auto, scalar, sse2, avx2, avx512");
+  return environment_choice("DOSATOR_SIMD", PairPath::best,
+                            {{"on", PairPath::best},
+                             {"off", PairPath::scalar},
+                             {"auto", PairPath::best},
+                             {"scalar", PairPath::scalar},
+                             {"sse2", PairPath::sse2},
+                             {"avx2", PairPath::avx2},
+                             {"avx512", PairPath::avx512}});
 }
 
 bool prefetches_later(PrefetchLater mode, std::size_t bytes) {
@@ -129,14 +128,9 @@ bool prefetches_later(PrefetchLater mode, std::size_t bytes) {
 }
 
 PrefetchLater prefetch_later_from_environment() {
-  const char* value = std::getenv("DOSATOR_PREFETCH_LATER");
-  if (value == nullptr) return PrefetchLater::automatic;
-  const std::string_view v(value);
-  if (v.empty() || v == "auto") return PrefetchLater::automatic;
-  if (v == "on") return PrefetchLater::on;
-  if (v == "off") return PrefetchLater::off;
-  throw InputError("environment: DOSATOR_PREFETCH_LATER = '" + std::string(v) +
-                   "': must be one of on, off, auto");
+  return environment_choice(
+      "DOSATOR_PREFETCH_LATER", PrefetchLater::automatic,
+      {{"on", PrefetchLater::on}, {"off", PrefetchLater::off}, {"auto", PrefetchLater::automatic}});
 }
 
 PairContacts PairScratch::reserve(std::size_t n) {
