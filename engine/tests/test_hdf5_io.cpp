@@ -288,6 +288,29 @@ TEST_F(Hdf5Io, StateRoundTripContinuesBitwiseIdentically) {
   EXPECT_EQ(b.step_count(), 800);
 }
 
+// A list read from a file has the room a rebuild gives its arrays (list_capacity), so that its first rebuild,
+// which usually lists a few pairs more (a dosing run adds a cohesion range to its bed's list), carries the
+// histories where they are: growing would hold the old array beside the new one, the run's memory peak
+// (bench/RESULTS.md, "A restored list's room").
+TEST_F(Hdf5Io, ARestoredListsFirstRebuildKeepsItsHistoryStorage) {
+  Simulation a = make_simulation();
+  a.run(600);
+  const fs::path path = dir / "state.h5";
+  write_state(path, a.state());
+  Simulation::State s = read_state(path);
+  const std::size_t entries = s.list.history.size();
+  ASSERT_GT(entries, 100u);
+  EXPECT_GE(s.list.history.capacity(), list_capacity(entries));
+  const PackedHistory* storage = s.list.history.data();
+  std::vector<std::uint32_t> order;
+  // 35 um of reach beyond the saved list's (the packing's diagonal neighbours lie ~44 um beyond the skin)
+  // lists a few pairs more, well within the room.
+  rebuild_neighbour_list(s.particles, a.box(), s.list.skin, s.list, order, s.list.reach + 35e-6);
+  EXPECT_GT(s.list.history.size(), entries);
+  EXPECT_LE(s.list.history.size(), list_capacity(entries));
+  EXPECT_EQ(s.list.history.data(), storage);
+}
+
 // A checkpoint is written from the simulation's own arrays (no copy of the state at the run's peak; the
 // wall histories, sparse in the simulation, taken a slot at a time, sparse too): the file must hold exactly
 // the state a copy would write, the same on both walls of a two-wall run (slots counted over the walls).

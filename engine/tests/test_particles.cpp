@@ -101,3 +101,24 @@ TEST(Particles, PermuteMovesEveryArrayAndAShorterListKeepsOnlyThoseNamed) {
   EXPECT_EQ(entry_bytes(q, 1), entry_bytes(original, 0));
   EXPECT_EQ(q.next_id, original.next_id); // identities are never reused
 }
+
+// The rebuild lends its positions at build as the Vec3 scratch (neighbour_list.cpp): whatever it holds and
+// however long it is, the particles come out as with a scratch of permute's own, and the lent vector comes
+// back holding one of their previous arrays (3 elements), none of their arrays now.
+TEST(Particles, PermuteWithALentScratchGivesTheSameParticles) {
+  const Particles original = three_particles();
+  Particles expected = original;
+  expected.permute({2, 0});
+  for (const std::size_t lent_size : {0u, 2u, 7u}) {
+    Particles p = original;
+    std::vector<Vec3> lent(lent_size, Vec3{-1.0, -2.0, -3.0});
+    p.permute({2, 0}, lent);
+    for (std::size_t k = 0; k < 2; ++k)
+      EXPECT_EQ(entry_bytes(p, k), entry_bytes(expected, k)) << "lent " << lent_size << ", particle " << k;
+    EXPECT_EQ(lent.size(), 3u) << lent_size;
+    p.for_each_field([&](const char* name, const char*, const auto& values) {
+      EXPECT_EQ(values.size(), 2u) << name;
+      EXPECT_NE(static_cast<const void*>(values.data()), static_cast<const void*>(lent.data())) << name;
+    });
+  }
+}

@@ -65,7 +65,7 @@ template <class T>
 void fit(std::vector<T>& v, std::size_t n) {
   if (v.capacity() < n) {
     std::vector<T>().swap(v);
-    v.reserve(n + n / 8);
+    v.reserve(list_capacity(n));
   }
   v.resize(n);
 }
@@ -340,7 +340,7 @@ void place_kept(std::vector<PackedHistory>& history, ListCarry& c, std::size_t k
 void fit_keeping(std::vector<PackedHistory>& history, std::size_t n, std::size_t keep) {
   if (history.capacity() < n) {
     std::vector<PackedHistory> grown;
-    grown.reserve(n + n / 8);
+    grown.reserve(list_capacity(n));
     grown.assign(history.begin(), history.begin() + static_cast<std::ptrdiff_t>(keep));
     history.swap(grown);
   }
@@ -394,7 +394,8 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
   grid.wrap(p.position); // periodic coordinates are continuous between builds
   // Spatial order, x slowest; the sort is stable, so the order is a pure function of the state.
   CellBins bins = grid.bin(p.position);
-  p.permute(bins.order);
+  // The positions at build are dead until copy_positions below: their storage is the Vec3 arrays' scratch.
+  p.permute(bins.order, list.position_at_build);
   const int slabs = slab_count(grid);
   list.slab_start = slab_ranges(grid, slabs, bins.cell_start);
   build_half_list({p, grid, bins.cell_start, slabs > 1, box.half_length(), box.full_length(), margin}, n,

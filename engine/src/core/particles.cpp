@@ -49,11 +49,10 @@ consteval std::size_t permuted_fields() {
 static_assert(permuted_fields() == Particles::field_count,
               "a Particles field's type is not in permute's passes");
 
-// The arrays of element type T in new_to_old's order, one scratch array for all of them: after a swap it
-// holds the previous array's storage. Freed on return.
+// The arrays of element type T in new_to_old's order, one scratch array `out` for all of them: after each
+// swap it holds the previous array's storage.
 template <class T>
-void permute_arrays_of(Particles& p, const std::vector<std::uint32_t>& new_to_old) {
-  std::vector<T> out;
+void permute_arrays_of(Particles& p, const std::vector<std::uint32_t>& new_to_old, std::vector<T>& out) {
   p.for_each_field([&](const char*, const char*, auto& values) {
     if constexpr (std::is_same_v<std::decay_t<decltype(values)>, std::vector<T>>) {
       const std::size_t n = new_to_old.size();
@@ -65,13 +64,26 @@ void permute_arrays_of(Particles& p, const std::vector<std::uint32_t>& new_to_ol
     }
   });
 }
+
+// The same with a scratch of its own, freed on return.
+template <class T>
+void permute_arrays_of(Particles& p, const std::vector<std::uint32_t>& new_to_old) {
+  std::vector<T> out;
+  permute_arrays_of(p, new_to_old, out);
+}
 } // namespace
 
+// One pass per element type, each scratch freed before the next type's: beside the particles a permutation
+// holds the largest element type's scratch, not one per type at once (42 B per particle). The neighbour
+// list's rebuild lends its positions at build as the Vec3 scratch, so that its peak holds only the 8 B of a
+// double array's (bench/RESULTS.md, "32-byte histories" and "A restored list's room").
 void Particles::permute(const std::vector<std::uint32_t>& new_to_old) {
-  // One pass per element type, each scratch freed before the next type's: beside the particles the
-  // rebuild holds the largest element type's scratch (24 B per particle for a Vec3), not one per type at
-  // once (42 B). The rebuild's memory peak includes it (bench/RESULTS.md, "32-byte histories").
-  permute_arrays_of<Vec3>(*this, new_to_old);
+  std::vector<Vec3> scratch;
+  permute(new_to_old, scratch);
+}
+
+void Particles::permute(const std::vector<std::uint32_t>& new_to_old, std::vector<Vec3>& vec3_scratch) {
+  permute_arrays_of<Vec3>(*this, new_to_old, vec3_scratch);
   permute_arrays_of<double>(*this, new_to_old);
   permute_arrays_of<std::uint16_t>(*this, new_to_old);
   permute_arrays_of<std::uint64_t>(*this, new_to_old);

@@ -647,6 +647,10 @@ File File::create(const std::filesystem::path& on_disk, const std::string& name)
   check(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V18, H5F_LIBVER_V110), owner,
         "cannot set the format version");
   check(H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_SEMI), owner, "cannot set the close degree");
+  // No chunk cache here either (see open_hdf5): every write is of whole chunks (Group::write, write_blocks in
+  // chunk-sized blocks), each chunk written once, so a cached chunk only waits beside the next one for the
+  // flush (1 MiB at a checkpoint's peak: bench/RESULTS.md, "A restored list's room").
+  check(H5Pset_cache(fapl.id(), 0, 0, 0, 1.0), owner, "cannot turn the chunk cache off");
   Handle fcpl = checked(H5Pcreate(H5P_FILE_CREATE), owner, "cannot create the file creation properties");
   check(H5Pset_userblock(fcpl.id(), seal::block_size), owner, "cannot reserve the user block for the seal");
   const hid_t id = H5Fcreate(on_disk.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
@@ -664,8 +668,8 @@ File open_hdf5(const std::filesystem::path& path) {
   // No chunk cache (HDF5's default: 1 MiB per open dataset): every read here is of whole chunks, each
   // read once (Dataset::read, read_blocks in chunk-sized blocks), so a cached chunk is never read again;
   // without it a decompressed chunk is freed once copied out instead of staying beside the next one (a
-  // state file's read peaks ~0.8 MB lower: bench/RESULTS.md "Memory at peak"). Reading only: a written
-  // file's chunks are flushed as before, so its bytes do not change.
+  // state file's read peaks ~0.8 MB lower: bench/RESULTS.md "Memory at peak"). File::create turns it off for
+  // writing too.
   Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), owner, "cannot create the file access properties");
   check(H5Pset_cache(fapl.id(), 0, 0, 0, 1.0), owner, "cannot turn the chunk cache off");
   const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id());

@@ -171,8 +171,13 @@ void check_column(const h5::Group& g, std::size_t row, double delta_max) {
 }
 
 // A neighbour list's histories, column by column into their packed form (exact: packed_history.hpp).
+// Read into storage with a rebuild's room (list_capacity), so that the first rebuild after a restore does not
+// grow the array, holding the old beside the new (bench/RESULTS.md, "A restored list's room").
 std::vector<PackedHistory> read_history(const h5::Group& g) {
-  std::vector<PackedHistory> h(history_rows(g));
+  const std::size_t rows = history_rows(g);
+  std::vector<PackedHistory> h;
+  h.reserve(list_capacity(rows));
+  h.resize(rows);
   for_each_history_column([&](const char* name, auto member) {
     using T = MemberType<decltype(member)>;
     read_history_column<T>(g, name, h.size(), [&](std::size_t first, const std::vector<T>& block) {
@@ -394,7 +399,6 @@ Simulation::State read_state(const std::filesystem::path& path, std::map<std::st
     s.list = read_neighbour_list(f);
     s.wall_history = read_wall_history(f);
     h5::release_free_memory(); // the file's caches and chunk buffers: not resident beside the state
-    h5::release_free_memory(); // the chunk buffers and the file's caches: not resident beside the state
   } catch (const h5::Error& e) {
     throw InputError(e.what());
   }

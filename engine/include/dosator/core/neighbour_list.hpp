@@ -57,6 +57,14 @@ struct ListCarry {
   std::vector<std::pair<std::uint32_t, PackedHistory>> backward;
 };
 
+// The storage a list array of n entries gets when it must grow (rebuild_neighbour_list, read_state): room to
+// spare, so that later rebuilds' slightly different lengths fit where it is, and a list read from a file
+// (the bed's, a checkpoint's) grows nothing at its first rebuild. A grown history array holds the old
+// beside the new while the carried records are copied (bench/RESULTS.md, "A restored list's room").
+inline std::size_t list_capacity(std::size_t n) {
+  return n + n / 8;
+}
+
 // Default Verlet skin: a quarter of the smallest radius (0 without particles).
 double default_skin(const std::vector<double>& radius);
 

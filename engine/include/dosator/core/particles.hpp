@@ -48,6 +48,12 @@ struct Particles {
   // Reorders every array so that new index k holds the particle formerly at new_to_old[k]. A shorter
   // new_to_old (distinct indices) keeps only the particles it names, in its order.
   void permute(const std::vector<std::uint32_t>& new_to_old);
+  // The same, with `vec3_scratch` (not one of the particles' arrays) lent as the Vec3 arrays' scratch: its
+  // storage becomes one of theirs and it returns holding one of their previous arrays (the previous particle
+  // count of elements, values unspecified). A caller with a Vec3 array that is dead while the particles move
+  // (the neighbour list's positions at build) saves the 24 B per particle such a scratch would take at the
+  // rebuild's peak.
+  void permute(const std::vector<std::uint32_t>& new_to_old, std::vector<Vec3>& vec3_scratch);
 
 private:
   template <class Self, class Visitor>
