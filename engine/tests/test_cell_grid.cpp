@@ -120,6 +120,32 @@ TEST(CellGrid, SortIsAStablePermutationIntoCells) {
     }
 }
 
+// The in-place sort (the rebuild's, kept in ListCarry): into bins that hold another sort's arrays, larger
+// or smaller, it gives the same order and offsets as a fresh sort, and a second sort of as many points
+// refills the same storage.
+TEST(CellGrid, SortIntoKeptBinsEqualsAFreshSortAndKeepsItsStorage) {
+  const CellGrid g = make_grid({0, 0, 0}, {1.0, 0.8, 0.6}, 0.2, {true, false, true});
+  Random rng(11);
+  std::vector<Vec3> x(3000);
+  for (Vec3& p : x)
+    p = {rng.uniform(), 0.8 * rng.uniform(), 0.6 * rng.uniform()};
+  const std::vector<Vec3> fewer(x.begin(), x.begin() + 700);
+  const CellGrid coarse = make_grid({0, 0, 0}, {1.0, 0.8, 0.6}, 0.4, {true, false, true});
+  for (const std::vector<Vec3>* before : {&fewer, static_cast<const std::vector<Vec3>*>(&x)}) {
+    CellBins kept = coarse.bin(*before); // another grid's and another count's arrays
+    g.bin(x, kept);
+    const CellBins fresh = g.bin(x);
+    EXPECT_EQ(kept.order, fresh.order);
+    EXPECT_EQ(kept.cell_start, fresh.cell_start);
+    const std::uint32_t* order = kept.order.data();
+    const std::uint32_t* start = kept.cell_start.data();
+    g.bin(x, kept);
+    EXPECT_EQ(kept.order.data(), order);
+    EXPECT_EQ(kept.cell_start.data(), start);
+    EXPECT_EQ(kept.order, fresh.order);
+  }
+}
+
 // Protects the stencil: around every cell of grids with every combination of periodic axes (3 to 5
 // cells, and the degenerate periodic 1 and 2), the visited cells are exactly those whose coordinates
 // differ by at most 1 (cyclically on periodic axes), each once, in lexicographic offset order; 27 in the

@@ -288,6 +288,103 @@ TEST_F(Hdf5Io, StateRoundTripContinuesBitwiseIdentically) {
   EXPECT_EQ(b.step_count(), 800);
 }
 
+namespace {
+// The stored layout of one dataset, through HDF5's C API: H5D_CHUNKED or H5D_CONTIGUOUS, its filter count,
+// and its chunk's rows (0 when not chunked).
+struct StoredLayout {
+  H5D_layout_t layout = H5D_LAYOUT_ERROR;
+  int filters = -1;
+  hsize_t chunk_rows = 0;
+};
+StoredLayout stored_layout(const fs::path& path, const char* dataset) {
+  StoredLayout out;
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t d = H5Dopen2(f, dataset, H5P_DEFAULT);
+  const hid_t dcpl = H5Dget_create_plist(d);
+  out.layout = H5Pget_layout(dcpl);
+  out.filters = H5Pget_nfilters(dcpl);
+  hsize_t chunk[2] = {0, 0};
+  if (out.layout == H5D_CHUNKED && H5Pget_chunk(dcpl, 2, chunk) > 0) out.chunk_rows = chunk[0];
+  H5Pclose(dcpl);
+  H5Dclose(d);
+  H5Fclose(f);
+  return out;
+}
+} // namespace
+
+// A checkpoint's storage (h5::Storage::plain, hdf5.hpp): every dataset contiguous and unfiltered, the
+// seal its check; read_state reads it as the compressed file, both the saved state bit for bit. The kept
+// files' datasets stay chunked with their filters (checksum, shuffle, deflate).
+TEST_F(Hdf5Io, PlainStateFileIsContiguousUnfilteredAndReadsTheSameState) {
+  Simulation a = make_simulation();
+  a.run(600);
+  const Simulation::State saved = a.state();
+  const fs::path plain = dir / "plain.h5", compressed = dir / "compressed.h5";
+  write_state(plain, a, {}, {}, {}, h5::Storage::plain);
+  write_state(compressed, a);
+  expect_same_state(saved, read_state(plain));
+  expect_same_state(saved, read_state(compressed));
+  ASSERT_GT(saved.particles.size(), 512u / 3u);
+  ASSERT_LE(saved.particles.size(), 512u); // the id column below compression_threshold
+  // (name, the compressed file's filters: shuffle, deflate and Fletcher-32 above 512 elements, else the
+  // checksum alone)
+  const std::pair<const char*, int> columns[] = {
+      {"/particles/position", 3}, {"/particles/id", 1}, {"/neighbour_list/history/spring", 3}};
+  for (const auto& [name, filters] : columns) {
+    const StoredLayout p = stored_layout(plain, name), c = stored_layout(compressed, name);
+    EXPECT_EQ(p.layout, H5D_CONTIGUOUS) << name;
+    EXPECT_EQ(p.filters, 0) << name;
+    EXPECT_EQ(c.layout, H5D_CHUNKED) << name;
+    EXPECT_EQ(c.filters, filters) << name;
+  }
+}
+
+// Chunks of Dataset::block_bytes / 8 elements when written (128 KiB of doubles, a Vec3 column 5461 rows),
+// and read_blocks reads a file's own chunks: a column written with HDF5's C API in 65536-row chunks (the
+// 512 KiB of files written before 2026-12-25) comes in blocks of 65536 rows, each chunk decompressed once.
+TEST_F(Hdf5Io, ChunksAre128KiBWhenWrittenAndReadInTheFilesOwnChunks) {
+  const fs::path ours = dir / "ours.h5";
+  write_hdf5_atomically(ours, [&](h5::File& f) {
+    f.write("column", std::vector<double>(100000, 0.5));
+    f.write("vectors", std::vector<Vec3>(20000, Vec3{1, 2, 3}));
+  });
+  EXPECT_EQ(stored_layout(ours, "/column").chunk_rows, 16384u);
+  EXPECT_EQ(stored_layout(ours, "/vectors").chunk_rows, 5461u);
+
+  const fs::path old = dir / "old.h5";
+  {
+    const hid_t f = H5Fcreate(old.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t rows = 150000, chunk = 65536;
+    const hid_t space = H5Screate_simple(1, &rows, nullptr);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(dcpl, 1, &chunk);
+    H5Pset_deflate(dcpl, 6);
+    const hid_t d = H5Dcreate2(f, "column", H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    std::vector<double> values(rows);
+    for (std::size_t i = 0; i < values.size(); ++i)
+      values[i] = static_cast<double>(i);
+    EXPECT_GE(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0);
+    H5Dclose(d);
+    H5Pclose(dcpl);
+    H5Sclose(space);
+    H5Fclose(f);
+  }
+  ASSERT_TRUE(seal_hdf5_file(old));
+  ASSERT_EQ(stored_layout(old, "/column").chunk_rows, 65536u); // the seal's copy keeps the chunking
+  const h5::File f = h5::File::open(old);
+  std::vector<std::size_t> firsts, sizes;
+  double sum = 0;
+  f.open_dataset("column").read_blocks<double>([&](std::size_t first, const std::vector<double>& block) {
+    firsts.push_back(first);
+    sizes.push_back(block.size());
+    for (double v : block)
+      sum += v;
+  });
+  EXPECT_EQ(firsts, (std::vector<std::size_t>{0, 65536, 131072}));
+  EXPECT_EQ(sizes, (std::vector<std::size_t>{65536, 65536, 18928}));
+  EXPECT_EQ(sum, 149999.0 * 150000.0 / 2.0); // every value once, in its block (exact: integers < 2^53)
+}
+
 // A list read from a file has the room a rebuild gives its arrays (list_capacity), so that its first rebuild,
 // which usually lists a few pairs more (a dosing run adds a cohesion range to its bed's list), carries the
 // histories where they are: growing would hold the old array beside the new one, the run's memory peak

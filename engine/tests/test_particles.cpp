@@ -7,8 +7,10 @@
 #include <numbers>
 
 #include <cstring>
+#include <limits>
 #include <set>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 using namespace dosator;
@@ -104,7 +106,7 @@ TEST(Particles, PermuteMovesEveryArrayAndAShorterListKeepsOnlyThoseNamed) {
 
 // The rebuild lends its positions at build as the Vec3 scratch (neighbour_list.cpp): whatever it holds and
 // however long it is, the particles come out as with a scratch of permute's own, and the lent vector comes
-// back holding one of their previous arrays (3 elements), none of their arrays now.
+// back holding one of their previous arrays (as many elements as the new order), none of their arrays now.
 TEST(Particles, PermuteWithALentScratchGivesTheSameParticles) {
   const Particles original = three_particles();
   Particles expected = original;
@@ -115,10 +117,40 @@ TEST(Particles, PermuteWithALentScratchGivesTheSameParticles) {
     p.permute({2, 0}, lent);
     for (std::size_t k = 0; k < 2; ++k)
       EXPECT_EQ(entry_bytes(p, k), entry_bytes(expected, k)) << "lent " << lent_size << ", particle " << k;
-    EXPECT_EQ(lent.size(), 3u) << lent_size;
+    EXPECT_EQ(lent.size(), 2u) << lent_size;
     p.for_each_field([&](const char* name, const char*, const auto& values) {
       EXPECT_EQ(values.size(), 2u) << name;
       EXPECT_NE(static_cast<const void*>(values.data()), static_cast<const void*>(lent.data())) << name;
     });
   }
+}
+
+// The scalar arrays go through the Vec3 scratch's x lanes as a double's 8 bytes (particles.cpp): every bit
+// pattern comes back, those that read as signalling or quiet NaNs, -0 and subnormals included, and each
+// scalar array keeps its storage (the permutation allocates none for them: the rebuild's heap holes,
+// bench/RESULTS.md "The rebuild's scratch kept").
+TEST(Particles, PermuteMovesEveryBitOfTheScalarArraysAndKeepsTheirStorage) {
+  Particles original = three_particles();
+  original.id = {0x7FF0000000000001u, 0xFFF8000000000000u, 0x8000000000000000u}; // sNaN, -qNaN, -0
+  original.material = {0xFFFFu, 0x7FF1u, 1u};
+  original.mass[1] = std::numeric_limits<double>::denorm_min();
+  std::uint64_t nan_bits = 0x7FF4000000000001u; // a signalling NaN with a payload
+  std::memcpy(&original.inverse_inertia[2], &nan_bits, sizeof nan_bits);
+  Particles p = original;
+  std::vector<const void*> storage;
+  p.for_each_field([&](const char*, const char*, const auto& values) {
+    if constexpr (!std::is_same_v<std::decay_t<decltype(values)>, std::vector<Vec3>>)
+      storage.push_back(values.data());
+  });
+  std::vector<Vec3> lent;
+  p.permute({2, 0, 1}, lent);
+  for (std::size_t k = 0; k < 3; ++k)
+    EXPECT_EQ(entry_bytes(p, k), entry_bytes(original, std::vector<std::size_t>{2, 0, 1}[k])) << k;
+  std::size_t s = 0;
+  p.for_each_field([&](const char* name, const char*, const auto& values) {
+    if constexpr (!std::is_same_v<std::decay_t<decltype(values)>, std::vector<Vec3>>) {
+      EXPECT_EQ(static_cast<const void*>(values.data()), storage[s++]) << name;
+    }
+  });
+  EXPECT_EQ(s, 6u); // radius, mass, inverse_mass, inverse_inertia, material, id
 }

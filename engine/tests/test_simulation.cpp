@@ -438,8 +438,9 @@ struct RunState {
   long builds = 0;
 };
 
+// release_every > 0: Simulation::release_rebuild_scratch() every that many steps (a dose's checkpoints).
 RunState run_bed(ContactModelKind model, int threads, const Particles& initial, double lx, double ly,
-                 long steps) {
+                 long steps, long release_every = 0) {
   Box box;
   box.lo = {0, 0, 0};
   box.hi = {lx, ly, 1.0};
@@ -454,6 +455,7 @@ RunState run_bed(ContactModelKind model, int threads, const Particles& initial, 
   sim.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}));
   RunState out;
   for (long k = 0; k < steps; ++k) {
+    if (release_every > 0 && k % release_every == 0) sim.release_rebuild_scratch();
     sim.step();
     out.contact_steps += sim.contact_count();
     out.wall_sum += sim.wall_force(0);
@@ -507,6 +509,29 @@ TEST(Determinism, BitwiseIdenticalForOneAndTwoThreads) {
     }
     EXPECT_GT(moved, 2e-6);
   }
+}
+
+// A dose frees the rebuild's kept arrays before each checkpoint (dose.cpp): the next rebuild starts from
+// none, as after a restore, and must give the same bits. 2500 particles falling onto a floor, Luding, 2
+// threads, released every 5 steps (the rebuilds of the run follow releases) against never: positions,
+// velocities, spins and the floor's force bit for bit. Tolerance: none (memcmp).
+TEST(Determinism, ReleasingTheRebuildScratchChangesNoBit) {
+  const double lx = 2.0e-3, ly = 1.6e-3;
+  const long steps = 150;
+  Particles initial;
+  fill_loose_bed(initial, 2500, lx, ly, 6.0e-3, 2024);
+  const RunState kept = run_bed(ContactModelKind::luding, 2, initial, lx, ly, steps);
+  const RunState released = run_bed(ContactModelKind::luding, 2, initial, lx, ly, steps, 5);
+  EXPECT_GT(kept.builds, 2) << "the releases must be followed by rebuilds";
+  EXPECT_EQ(kept.builds, released.builds);
+  EXPECT_EQ(kept.contact_steps, released.contact_steps);
+  EXPECT_GT(kept.contact_steps, 50u * static_cast<std::size_t>(steps)) << "the run must exercise contacts";
+  const std::size_t bytes = kept.x.size() * sizeof(Vec3);
+  EXPECT_EQ(std::memcmp(kept.x.data(), released.x.data(), bytes), 0) << "positions";
+  EXPECT_EQ(std::memcmp(kept.v.data(), released.v.data(), bytes), 0) << "velocities";
+  EXPECT_EQ(std::memcmp(kept.w.data(), released.w.data(), bytes), 0) << "angular velocities";
+  EXPECT_EQ(std::memcmp(&kept.wall_sum, &released.wall_sum, sizeof(Vec3)), 0) << "wall force history";
+  EXPECT_GT(norm(kept.wall_sum), 0.0) << "the floor must be touched";
 }
 
 // The Hertz cohesion range (hertz.cohesion_range) in the simulation: a pair and a sphere above a plane,

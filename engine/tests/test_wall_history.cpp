@@ -76,6 +76,41 @@ TEST(WallHistories, GatherMovesEntriesWithTheirParticles) {
   EXPECT_TRUE(same(w.find(0)[0], history(3.0)));
 }
 
+// The rebuild's gather into a spare (Simulation keeps one): the same histories per particle as gather() from
+// any spare (empty, or another wall's with more slots and entries), and the spare comes back holding the
+// gathered-from storage, so that two walls and one spare pass storage round without allocating.
+TEST(WallHistories, GatherIntoASpareEqualsGatherAndSwapsTheStorage) {
+  const auto filled = [](std::size_t slots, std::size_t particles, std::size_t every) {
+    WallHistories w;
+    w.reset(slots, particles);
+    for (std::size_t i = 0; i < particles; i += every)
+      w.find_or_add(i)[slots - 1] = history(static_cast<double>(i));
+    w.remove(every); // a freed entry in the first pool
+    return w;
+  };
+  std::vector<std::uint32_t> order(2500);
+  for (std::uint32_t k = 0; k < 2500; ++k)
+    order[k] = (k * 7u) % 2500u; // a permutation across blocks
+  WallHistories expected = filled(2, 2500, 3);
+  expected.gather(order);
+  WallHistories empty, other = filled(3, 4000, 2);
+  for (WallHistories* spare : {&empty, &other}) {
+    WallHistories w = filled(2, 2500, 3);
+    const std::size_t bytes_before = w.bytes();
+    w.gather(order, *spare);
+    EXPECT_EQ(spare->size(), 2500u);
+    EXPECT_EQ(spare->bytes(), bytes_before); // the storage gathered from
+    ASSERT_EQ(w.size(), expected.size());
+    EXPECT_EQ(w.entries(), expected.entries());
+    for (std::size_t s = 0; s < 2; ++s) {
+      const std::vector<ContactHistory> a = w.slot(s).dense(), b = expected.slot(s).dense();
+      ASSERT_EQ(a.size(), b.size());
+      for (std::size_t i = 0; i < a.size(); ++i)
+        ASSERT_TRUE(same(a[i], b[i])) << "slot " << s << ", particle " << i;
+    }
+  }
+}
+
 // From dense: entries only where a history is not zero; an empty dense slot is zero everywhere.
 TEST(WallHistories, DenseFormRoundTripsWithEntriesOnlyWhereNonZero) {
   std::vector<std::vector<ContactHistory>> dense(2);

@@ -69,17 +69,17 @@ void offsets_by_cell_and_thread(const std::vector<std::uint32_t*>& row, std::siz
 // its static block of points, a prefix over (cell, thread) pairs gives every (cell, block) its first
 // position, and each thread then places its block's points in their order, advancing its positions. The last
 // thread counts and advances in cell_start[c + 1]: its positions end at the end of cell c, i.e. at the next
-// cell's start, so cell_start is complete when the points are placed. Beside the per-point cell index that
-// is 4 B x cells x (threads - 1) of counts (the serial sort's copy of cell_start, one thread fewer).
-CellBins CellGrid::bin(const std::vector<Vec3>& points) const {
+// cell's start, so cell_start is complete when the points are placed. Each point's cell is computed in both
+// passes (the same pure function of its position) rather than kept in a 4 B per point array; beside the
+// order that leaves 4 B x cells x (threads - 1) of counts (the serial sort's copy of cell_start, one
+// thread fewer).
+void CellGrid::bin(const std::vector<Vec3>& points, CellBins& bins) const {
   const std::size_t n = points.size(), ncell = cell_count();
-  std::vector<std::uint32_t> cell_of(n);
-  CellBins bins;
   bins.cell_start.assign(ncell + 1, 0);
   bins.order.resize(n);
   // Allocated here, not in the team: on the main thread's heap, as the serial sort's buffers were.
   const auto most = static_cast<std::size_t>(std::max(omp_get_max_threads(), 1));
-  std::vector<std::uint32_t> counts((most - 1) * ncell, 0);
+  bins.counts.assign((most - 1) * ncell, 0);
   std::vector<std::uint32_t*> row; // [thread]
   row.reserve(most);
 #pragma omp parallel
@@ -89,21 +89,24 @@ CellBins CellGrid::bin(const std::vector<Vec3>& points) const {
     {
       const auto threads = static_cast<std::size_t>(omp_get_num_threads()); // <= most
       for (std::size_t u = 0; u + 1 < threads; ++u)
-        row.push_back(counts.data() + u * ncell);
+        row.push_back(bins.counts.data() + u * ncell);
       row.push_back(bins.cell_start.data() + 1);
     } // implied barrier: the rows are ready
     const std::size_t begin = block_begin(n, t, row.size()), end = block_begin(n, t + 1, row.size());
     std::uint32_t* position = row[t];
-    for (std::size_t i = begin; i < end; ++i) {
-      cell_of[i] = static_cast<std::uint32_t>(index_of(points[i]));
-      ++position[cell_of[i]];
-    }
+    for (std::size_t i = begin; i < end; ++i)
+      ++position[index_of(points[i])];
 #pragma omp barrier
 #pragma omp single
     offsets_by_cell_and_thread(row, ncell);
-    for (std::size_t i = begin; i < end; ++i)
-      bins.order[position[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = begin; i < end; ++i) // the cell again, not a 4 B per point array kept for it
+      bins.order[position[index_of(points[i])]++] = static_cast<std::uint32_t>(i);
   }
+}
+
+CellBins CellGrid::bin(const std::vector<Vec3>& points) const {
+  CellBins bins;
+  bin(points, bins);
   return bins;
 }
 

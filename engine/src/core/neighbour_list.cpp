@@ -393,8 +393,9 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
   const std::size_t kept = carried ? keep_histories_in_place(list, c) : 0;
   grid.wrap(p.position); // periodic coordinates are continuous between builds
   // Spatial order, x slowest; the sort is stable, so the order is a pure function of the state.
-  CellBins bins = grid.bin(p.position);
-  // The positions at build are dead until copy_positions below: their storage is the Vec3 arrays' scratch.
+  CellBins& bins = c.sort;
+  grid.bin(p.position, bins);
+  // The positions at build are dead until copy_positions below: their storage is the particles' scratch.
   p.permute(bins.order, list.position_at_build);
   const int slabs = slab_count(grid);
   list.slab_start = slab_ranges(grid, slabs, bins.cell_start);
@@ -411,7 +412,7 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
   }
   list.history.resize(entries);
   copy_positions(p.position, list.position_at_build);
-  new_to_old = std::move(bins.order);
+  new_to_old.swap(bins.order); // the next rebuild's sort refills new_to_old's previous storage
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p, const Box& box,

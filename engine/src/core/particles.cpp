@@ -3,6 +3,7 @@
 #include "dosator/contact/parameters.hpp"
 #include "dosator/error.hpp"
 
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <type_traits>
@@ -49,12 +50,11 @@ consteval std::size_t permuted_fields() {
 static_assert(permuted_fields() == Particles::field_count,
               "a Particles field's type is not in permute's passes");
 
-// The arrays of element type T in new_to_old's order, one scratch array `out` for all of them: after each
-// swap it holds the previous array's storage.
-template <class T>
-void permute_arrays_of(Particles& p, const std::vector<std::uint32_t>& new_to_old, std::vector<T>& out) {
+// The Vec3 arrays in new_to_old's order, through one scratch array `out`: after each swap it holds the
+// previous array's storage.
+void permute_vec3_arrays(Particles& p, const std::vector<std::uint32_t>& new_to_old, std::vector<Vec3>& out) {
   p.for_each_field([&](const char*, const char*, auto& values) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(values)>, std::vector<T>>) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(values)>, std::vector<Vec3>>) {
       const std::size_t n = new_to_old.size();
       out.resize(n);
 #pragma omp parallel for schedule(static) // a plain gather: the same values for any split
@@ -65,28 +65,59 @@ void permute_arrays_of(Particles& p, const std::vector<std::uint32_t>& new_to_ol
   });
 }
 
-// The same with a scratch of its own, freed on return.
+// A scalar field's element held in a double's 8 bytes (std::bit_cast both ways: the bits are only moved,
+// never computed with, so any pattern, a NaN's included, comes back as it went).
 template <class T>
-void permute_arrays_of(Particles& p, const std::vector<std::uint32_t>& new_to_old) {
-  std::vector<T> out;
-  permute_arrays_of(p, new_to_old, out);
+double as_lane(T v) {
+  if constexpr (std::is_same_v<T, double>)
+    return v;
+  else
+    return std::bit_cast<double>(static_cast<std::uint64_t>(v));
+}
+template <class T>
+T from_lane(double d) {
+  if constexpr (std::is_same_v<T, double>)
+    return d;
+  else
+    return static_cast<T>(std::bit_cast<std::uint64_t>(d));
+}
+
+// The scalar arrays (double, uint16, uint64) in new_to_old's order, each gathered into the x lanes of the
+// Vec3 scratch and copied back into its own storage: no scratch of their own (8 B per particle allocated
+// and freed at every rebuild, which left resident holes in glibc's heap: bench/RESULTS.md, "The rebuild's
+// scratch kept"). A shorter new_to_old shrinks them.
+void permute_scalar_arrays(Particles& p, const std::vector<std::uint32_t>& new_to_old,
+                           std::vector<Vec3>& scratch) {
+  const std::size_t n = new_to_old.size();
+  scratch.resize(n);
+  p.for_each_field([&](const char*, const char*, auto& values) {
+    using V = std::decay_t<decltype(values)>;
+    if constexpr (!std::is_same_v<V, std::vector<Vec3>>) {
+      using T = typename V::value_type;
+#pragma omp parallel for schedule(static) // a plain gather: the same values for any split
+      for (std::size_t k = 0; k < n; ++k)
+        scratch[k].x = as_lane(values[new_to_old[k]]);
+      values.resize(n);
+#pragma omp parallel for schedule(static)
+      for (std::size_t k = 0; k < n; ++k)
+        values[k] = from_lane<T>(scratch[k].x);
+    }
+  });
 }
 } // namespace
 
-// One pass per element type, each scratch freed before the next type's: beside the particles a permutation
-// holds the largest element type's scratch, not one per type at once (42 B per particle). The neighbour
-// list's rebuild lends its positions at build as the Vec3 scratch, so that its peak holds only the 8 B of a
-// double array's (bench/RESULTS.md, "32-byte histories" and "A restored list's room").
+// The Vec3 arrays swap with one scratch array, the others are copied back through it: beside the
+// particles a permutation holds one Vec3 array (24 B per particle). The neighbour list's rebuild lends
+// its positions at build as that scratch (bench/RESULTS.md, "A restored list's room" and "The rebuild's
+// scratch kept"), so that the rebuild allocates none.
 void Particles::permute(const std::vector<std::uint32_t>& new_to_old) {
   std::vector<Vec3> scratch;
   permute(new_to_old, scratch);
 }
 
 void Particles::permute(const std::vector<std::uint32_t>& new_to_old, std::vector<Vec3>& vec3_scratch) {
-  permute_arrays_of<Vec3>(*this, new_to_old, vec3_scratch);
-  permute_arrays_of<double>(*this, new_to_old);
-  permute_arrays_of<std::uint16_t>(*this, new_to_old);
-  permute_arrays_of<std::uint64_t>(*this, new_to_old);
+  permute_vec3_arrays(*this, new_to_old, vec3_scratch);
+  permute_scalar_arrays(*this, new_to_old, vec3_scratch);
 }
 
 } // namespace dosator

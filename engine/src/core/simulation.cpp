@@ -134,8 +134,14 @@ void Simulation::rebuild() {
   pair_gather_.current = false;
   find_uniform_pair();
   for (auto& h : wall_history_)
-    h.gather(new_to_old_);
+    h.gather(new_to_old_, wall_history_spare_);
   refresh_wall_masks();
+}
+
+void Simulation::release_rebuild_scratch() {
+  list_carry_ = ListCarry{};
+  wall_history_spare_ = WallHistories{};
+  std::vector<std::uint32_t>().swap(new_to_old_);
 }
 
 // A bed of one particle material (the walls may have others) uses one pair table entry: the SIMD path then

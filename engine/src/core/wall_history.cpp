@@ -8,7 +8,11 @@ namespace dosator {
 void WallHistories::reset(std::size_t slots, std::size_t particles) {
   slots_ = slots;
   entry_.assign(particles, none);
-  pools_.assign((particles + block - 1) / block, Pool{});
+  pools_.resize((particles + block - 1) / block);
+  for (Pool& pool : pools_) { // emptied, their storage kept: the offsets come out as in fresh pools
+    pool.histories.clear();
+    pool.free.clear();
+  }
 }
 
 std::size_t WallHistories::entries() const {
@@ -38,7 +42,11 @@ void WallHistories::remove(std::size_t i) {
 }
 
 void WallHistories::gather(const std::vector<std::uint32_t>& order) {
-  WallHistories out;
+  WallHistories spare;
+  gather(order, spare);
+}
+
+void WallHistories::gather(const std::vector<std::uint32_t>& order, WallHistories& out) {
   const std::size_t n = order.size();
   out.reset(slots_, n);
   // One output block per iteration: its entries go into its own pool only, in the serial order, so the
@@ -50,7 +58,7 @@ void WallHistories::gather(const std::vector<std::uint32_t>& order) {
       const ContactHistory* h = find(order[k]);
       if (h != nullptr) std::copy_n(h, slots_, out.find_or_add(k));
     }
-  *this = std::move(out);
+  std::swap(*this, out);
 }
 
 void WallHistories::resize(std::size_t particles) {

@@ -411,10 +411,14 @@ Dataset create_dataset(const Group& g, const std::string& name, std::size_t rows
   Handle space = checked(H5Screate_simple(rank, dims, nullptr), owner, "cannot create the dataspace");
   Handle dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), owner, "cannot create the creation properties");
   const std::size_t elements = rows * width;
-  if (rows > 0) {
+  if (rows > 0 && g.storage() == Storage::compressed) {
     // Chunked with a Fletcher-32 checksum, so that corrupted data is detected on reading; large datasets
-    // are also shuffled and deflated. Chunks of up to 512 KiB.
-    const hsize_t chunk_rows = std::min<hsize_t>(rows, std::max<hsize_t>(1, (hsize_t{1} << 16) / width));
+    // are also shuffled and deflated. Chunks of up to Dataset::block_bytes / 8 elements (128 KiB of
+    // doubles): each chunk written passes through HDF5's filter pipeline and free lists, a few buffers of
+    // its size held beside the state at a checkpoint, the run's memory peak (bench/RESULTS.md, "The
+    // rebuild's scratch kept"); 512 KiB chunks until 2026-12-25, which are read as they are.
+    constexpr hsize_t chunk_elements = Dataset::block_bytes / sizeof(double);
+    const hsize_t chunk_rows = std::min<hsize_t>(rows, std::max<hsize_t>(1, chunk_elements / width));
     const hsize_t chunk[2] = {chunk_rows, width};
     check(H5Pset_chunk(dcpl.id(), rank, chunk), owner, "cannot set the chunk size");
     if (elements > Group::compression_threshold) {
@@ -515,13 +519,24 @@ struct Blocks {
 
 } // namespace
 
+// The rows of one chunk of d as stored (the file's own chunking: older files have larger chunks), or
+// `otherwise` for a dataset that is not chunked. A block of whole chunks decompresses each chunk once.
+std::size_t stored_chunk_rows(const Dataset& d, std::size_t otherwise) {
+  Handle dcpl = checked(H5Dget_create_plist(d.id()), d, "cannot read the creation properties");
+  if (H5Pget_layout(dcpl.id()) != H5D_CHUNKED) return otherwise;
+  hsize_t chunk[2] = {0, 0};
+  if (H5Pget_chunk(dcpl.id(), 2, chunk) < 1 || chunk[0] == 0) return otherwise;
+  return static_cast<std::size_t>(chunk[0]);
+}
+
 template <class T>
 std::size_t Dataset::read_blocks(const std::function<void(std::size_t, const std::vector<T>&)>& each) const {
   using B = Blocks<T>;
   const std::size_t rows = checked_rows<typename B::Scalar>(*this, B::width);
+  const std::size_t block_rows = stored_chunk_rows(*this, B::rows);
   std::vector<T> block;
-  for (std::size_t first = 0; first < rows; first += B::rows) {
-    block.resize(std::min(B::rows, rows - first));
+  for (std::size_t first = 0; first < rows; first += block_rows) {
+    block.resize(std::min(block_rows, rows - first));
     transfer_rows(*this, B::width, first, block.size(), reinterpret_cast<typename B::Scalar*>(block.data()),
                   false);
     each(first, block);
@@ -592,6 +607,7 @@ Group Group::create_group(const std::string& name, bool track_order) const {
           "cannot track the creation order");
   Group g(H5Gcreate2(id(), name.c_str(), H5P_DEFAULT, gcpl.id(), H5P_DEFAULT), file(), object);
   if (!g.valid()) owner.fail("cannot create the group");
+  g.storage_ = storage_;
   return g;
 }
 
@@ -607,6 +623,7 @@ Group Group::open_group(const std::string& name) const {
   if (!has_link(name)) owner.fail("is missing");
   Group g(H5Gopen2(id(), name.c_str(), H5P_DEFAULT), file(), object);
   if (!g.valid()) owner.fail("cannot open as a group");
+  g.storage_ = storage_;
   return g;
 }
 
@@ -636,7 +653,7 @@ std::vector<std::string> Group::link_names() const {
   return names;
 }
 
-File File::create(const std::filesystem::path& on_disk, const std::string& name) {
+File File::create(const std::filesystem::path& on_disk, const std::string& name, Storage storage) {
   ensure_initialised();
   const Handle owner(-1, name, "/");
   Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), owner, "cannot create the file access properties");
@@ -655,7 +672,9 @@ File File::create(const std::filesystem::path& on_disk, const std::string& name)
   check(H5Pset_userblock(fcpl.id(), seal::block_size), owner, "cannot reserve the user block for the seal");
   const hid_t id = H5Fcreate(on_disk.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
   if (id < 0) owner.fail("cannot create " + on_disk.string());
-  return File(id, name, "/");
+  File f(id, name, "/");
+  f.storage_ = storage;
+  return f;
 }
 
 namespace {
@@ -848,11 +867,12 @@ void create_empty(const std::filesystem::path& tmp, const std::filesystem::path&
 
 } // namespace
 
-void write_hdf5_atomically(const std::filesystem::path& path, const std::function<void(h5::File&)>& write) {
+void write_hdf5_atomically(const std::filesystem::path& path, const std::function<void(h5::File&)>& write,
+                           h5::Storage storage) {
   replace_file_atomically(path, [&](const std::filesystem::path& tmp) {
     create_empty(tmp, path);
     {
-      h5::File f = h5::File::create(tmp, path.string());
+      h5::File f = h5::File::create(tmp, path.string(), storage);
       write(f);
       f.close();
     }

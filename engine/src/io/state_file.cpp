@@ -34,9 +34,9 @@ template <class M>
 using MemberType = std::decay_t<decltype(std::declval<ContactHistory>().*std::declval<M>())>;
 
 // Column by column, each written block by block (h5::Group::write_blocks): the temporary beside the
-// histories is one block of 512 KiB, not a column (24 B per entry for the spring): a state is written while
-// the simulation holds its own copy, at the run's memory peak. `visit(first, count, f)` calls f(i, h) for
-// the rows first <= i < first + count that hold a history; the block is zero elsewhere.
+// histories is one block (h5::Dataset::block_bytes), not a column (24 B per entry for the spring): a state is
+// written while the simulation holds its own copy, at the run's memory peak. `visit(first, count, f)` calls
+// f(i, h) for the rows first <= i < first + count that hold a history; the block is zero elsewhere.
 template <class Visit>
 void write_history_rows(const h5::Group& g, std::size_t rows, const Visit& visit) {
   for_each_history_column([&](const char* name, auto member) {
@@ -147,7 +147,7 @@ std::size_t history_rows(const h5::Group& g) {
 }
 
 // Column `name` of a history group of `rows` rows, block by block (h5::Dataset::read_blocks): beside what
-// it is read into only one block of 512 KiB, never a whole column (the spring's is 24 B per entry).
+// it is read into only one block (a chunk), never a whole column (the spring's is 24 B per entry).
 template <class T, class Each>
 void read_history_column(const h5::Group& g, const char* name, std::size_t rows, const Each& each) {
   const h5::Dataset d = g.open_dataset(name);
@@ -348,40 +348,47 @@ void validate_state(const Simulation::State& s, const std::string& file) {
 template <class S>
 void write_state_file(const std::filesystem::path& path, S& s,
                       const std::map<std::string, std::string>& text_attributes,
-                      const std::map<std::string, double>& number_attributes, const StateFileExtra& extra) {
+                      const std::map<std::string, double>& number_attributes, const StateFileExtra& extra,
+                      h5::Storage storage) {
   detail::check_attribute_names(text_attributes, number_attributes, state_reserved, path);
-  write_hdf5_atomically(path, [&](h5::File& f) {
-    detail::write_root_attributes(f, "dosator-state", state_format_version, text_attributes,
-                                  number_attributes);
-    f.set_double_attribute("time", s.time);
-    f.set_int64_attribute("steps", static_cast<std::int64_t>(s.steps));
-    write_particles(f, s.particles);
-    write_neighbour_list(f, s.list);
-    write_wall_history(f, s.wall_history);
-    if (extra) extra(f);
-  });
+  write_hdf5_atomically(
+      path,
+      [&](h5::File& f) {
+        detail::write_root_attributes(f, "dosator-state", state_format_version, text_attributes,
+                                      number_attributes);
+        f.set_double_attribute("time", s.time);
+        f.set_int64_attribute("steps", static_cast<std::int64_t>(s.steps));
+        write_particles(f, s.particles);
+        write_neighbour_list(f, s.list);
+        write_wall_history(f, s.wall_history);
+        if (extra) extra(f);
+      },
+      storage);
 }
 
 } // namespace
 
 void write_state(const std::filesystem::path& path, const Simulation::State& s,
                  const std::map<std::string, std::string>& text_attributes,
-                 const std::map<std::string, double>& number_attributes, const StateFileExtra& extra) {
-  write_state_file(path, s, text_attributes, number_attributes, extra);
+                 const std::map<std::string, double>& number_attributes, const StateFileExtra& extra,
+                 h5::Storage storage) {
+  write_state_file(path, s, text_attributes, number_attributes, extra, storage);
 }
 
 void write_state(const std::filesystem::path& path, Simulation::State&& s,
                  const std::map<std::string, std::string>& text_attributes,
-                 const std::map<std::string, double>& number_attributes, const StateFileExtra& extra) {
+                 const std::map<std::string, double>& number_attributes, const StateFileExtra& extra,
+                 h5::Storage storage) {
   Simulation::State own = std::move(s); // consumed, whatever happens
-  write_state_file(path, own, text_attributes, number_attributes, extra);
+  write_state_file(path, own, text_attributes, number_attributes, extra, storage);
 }
 
 void write_state(const std::filesystem::path& path, const Simulation& sim,
                  const std::map<std::string, std::string>& text_attributes,
-                 const std::map<std::string, double>& number_attributes, const StateFileExtra& extra) {
+                 const std::map<std::string, double>& number_attributes, const StateFileExtra& extra,
+                 h5::Storage storage) {
   const SimulationView view{sim.particles(), sim.neighbour_list(), {sim}, sim.time(), sim.step_count()};
-  write_state_file(path, view, text_attributes, number_attributes, extra);
+  write_state_file(path, view, text_attributes, number_attributes, extra, storage);
 }
 
 Simulation::State read_state(const std::filesystem::path& path, std::map<std::string, std::string>* text_out,

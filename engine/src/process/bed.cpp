@@ -284,7 +284,8 @@ private:
     write_state(ck_.file, sim, {{"config", c_.toml_text}},
                 {{"inserted", static_cast<double>(inserted)},
                  {"total_mass", total_mass},
-                 {"wall_seconds", wall_seconds()}});
+                 {"wall_seconds", wall_seconds()}},
+                {}, h5::Storage::plain); // a checkpoint (hdf5.hpp, Storage)
     test_kill_point("checkpoint-written");
   }
 

@@ -4,6 +4,7 @@
 #include "dosator/error.hpp"
 #include "dosator/io/config.hpp"
 #include "dosator/io/digest.hpp"
+#include "dosator/io/hdf5.hpp"
 #include "dosator/io/law_config.hpp"
 #include "dosator/io/lock_file.hpp"
 #include "dosator/io/state_file.hpp"
@@ -174,7 +175,7 @@ private:
   void sample(long k, long total_steps);
   bool snapshot_due(long k, long total_steps) const;
   Trace trace() const;
-  void save_checkpoint() const;
+  void save_checkpoint();
   void report_progress(long k, long total_steps, double end_time, Clock::time_point now);
   DoseOutcome finish(DoseOutcome outcome) const;
 
@@ -338,9 +339,13 @@ Trace DoseRun::trace() const {
 
 // The checkpoint alone is what --resume reads; the partial trace at `out_` (marked "partial" = 1) is a copy
 // for the user, written after it, so that a kill between the two leaves a complete checkpoint.
-void DoseRun::save_checkpoint() const {
+void DoseRun::save_checkpoint() {
   Trace partial = trace();
   partial.number_attributes["partial"] = 1;
+  // The rebuild's kept arrays and glibc's free pages handed back first: the checkpoint's buffers take their
+  // place instead of adding to the run's memory peak (bench/RESULTS.md, "The rebuild's scratch kept").
+  sim_.release_rebuild_scratch();
+  h5::release_free_memory();
   memory_phase("dose: before checkpoint");
   write_checkpoint(checkpoint_, sim_, partial);
   memory_phase("dose: checkpoint written");

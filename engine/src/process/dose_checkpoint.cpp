@@ -62,8 +62,10 @@ template <class S>
 void write_checkpoint_of(const DoseCheckpoint& ck, const S& state, const Trace& partial) {
   const std::map<std::string, std::string> text{
       {"config", ck.config_text}, {"bed", ck.bed}, {"bed_digest", ck.bed_digest.hex()}};
-  write_state(ck.file, state, text, {},
-              [&](const h5::Group& root) { write_trace_group(root, partial_trace_group, partial, ck.file); });
+  write_state(
+      ck.file, state, text, {},
+      [&](const h5::Group& root) { write_trace_group(root, partial_trace_group, partial, ck.file); },
+      h5::Storage::plain); // read once at most, sealed: no compression (hdf5.hpp, Storage)
 }
 
 } // namespace

@@ -22,6 +22,7 @@ namespace dosator {
 struct CellBins {
   std::vector<std::uint32_t> cell_start; // cell_count() + 1 offsets
   std::vector<std::uint32_t> order;
+  std::vector<std::uint32_t> counts; // the threads' counts per cell but the last's (the sort's scratch)
 };
 
 class CellGrid {
@@ -84,6 +85,10 @@ public:
 
   // Stable counting sort of the points by index_of().
   CellBins bin(const std::vector<Vec3>& points) const;
+  // The same into `bins`, whose arrays are refilled in place: a caller that sorts often (the neighbour
+  // list's rebuild) allocates nothing once their sizes have settled (bench/RESULTS.md, "The rebuild's
+  // scratch kept").
+  void bin(const std::vector<Vec3>& points, CellBins& bins) const;
 
   // Visits the cells at offsets (dx, dy, dz) in {-1, 0, 1}^3 around cell c, in lexicographic offset order
   // (dx slowest), as visit(cell index, offset). Periodic axes wrap; open axes clip at their edges (up to

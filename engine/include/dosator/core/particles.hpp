@@ -48,11 +48,12 @@ struct Particles {
   // Reorders every array so that new index k holds the particle formerly at new_to_old[k]. A shorter
   // new_to_old (distinct indices) keeps only the particles it names, in its order.
   void permute(const std::vector<std::uint32_t>& new_to_old);
-  // The same, with `vec3_scratch` (not one of the particles' arrays) lent as the Vec3 arrays' scratch: its
-  // storage becomes one of theirs and it returns holding one of their previous arrays (the previous particle
-  // count of elements, values unspecified). A caller with a Vec3 array that is dead while the particles move
-  // (the neighbour list's positions at build) saves the 24 B per particle such a scratch would take at the
-  // rebuild's peak.
+  // The same, with `vec3_scratch` (not one of the particles' arrays) lent as the permutation's only scratch:
+  // its storage becomes one of the Vec3 arrays' and it returns holding one of their previous arrays
+  // (new_to_old.size() elements, values unspecified); the other arrays are copied back through it. A caller
+  // with a Vec3 array that is dead while the particles move (the neighbour list's positions at build) saves
+  // the 24 B per particle such a scratch would take at the rebuild's peak, and the permutation allocates
+  // nothing.
   void permute(const std::vector<std::uint32_t>& new_to_old, std::vector<Vec3>& vec3_scratch);
 
 private:

@@ -117,6 +117,11 @@ public:
   // must be restored before it steps again.
   State take_state() &&;
   void restore(State s);
+  // Frees what the rebuild keeps between calls so as not to allocate (the carry's and the sort's index
+  // arrays, the last permutation, the wall histories' spare: ~35 B per particle), so that a checkpoint's
+  // buffers can take their place at the run's memory peak (bench/RESULTS.md, "The rebuild's scratch
+  // kept"). Changes no value: the next rebuild allocates them again, as after a restore.
+  void release_rebuild_scratch();
   // Re-evaluates the forces of the current state without advancing time or the springs (after changing
   // settings that enter the forces, e.g. switching the settling drag off or adding a wall).
   void reevaluate_forces() { compute_forces(0.0); }
@@ -162,6 +167,7 @@ private:
   ListCarry list_carry_; // the rebuild's index arrays for the carried histories (rebuild_neighbour_list)
   std::vector<std::unique_ptr<Wall>> walls_;
   std::vector<WallHistories> wall_history_; // [wall]: only particles touching the wall hold an entry
+  WallHistories wall_history_spare_;        // the rebuild's gather refills it, then swaps (gather)
   std::vector<std::size_t> wall_slot_base_;
   // [wall][particle] bit s set while slot s holds (possibly non-zero) history: lets the wall loop skip
   // far particles without touching their history; a particle holds a wall_history_ entry while its mask is

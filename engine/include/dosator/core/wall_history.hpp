@@ -19,7 +19,7 @@ class WallHistories {
 public:
   static constexpr std::size_t block = 1024; // particles per pool
 
-  // `slots` histories per entry, `particles` particles, no entries.
+  // `slots` histories per entry, `particles` particles, no entries (the storage kept where it suffices).
   void reset(std::size_t slots, std::size_t particles);
   // To `particles` particles, keeping the entries of the first ones (new particles hold none).
   void resize(std::size_t particles);
@@ -42,6 +42,10 @@ public:
 
   // Particle k afterwards is particle order[k] before (a permutation, or a compaction with fewer).
   void gather(const std::vector<std::uint32_t>& order);
+  // The same, gathered into `spare`'s storage (refilled in place), which then holds this one's previous
+  // storage: a caller that gathers at every rebuild keeps one spare and allocates nothing once the sizes
+  // have settled (bench/RESULTS.md, "The rebuild's scratch kept"). The same entries and pools as gather().
+  void gather(const std::vector<std::uint32_t>& order, WallHistories& spare);
   // From a state's slots, after reset(): slots[s] = slot s of every particle for s < slots(), each of
   // size() particles or empty (zero for every particle); entries for the particles with a non-zero history
   // only, added by ascending particle (the pools as the wall loop would lay them out).

@@ -107,13 +107,13 @@ public:
   template <class T>
   std::vector<T> read() const;
   // The same checks as read<T>(), then the rows handed to `each` block by block, in order, with the index
-  // of each block's first row: blocks of block_bytes (the chunks as written), so that a large column is
-  // never whole in memory beside what it is copied into. Returns the number of rows.
+  // of each block's first row: blocks of one chunk as stored (block_bytes for the files written now), so
+  // that a large column is never whole in memory beside what it is copied into. Returns the number of rows.
   template <class T>
   std::size_t
   read_blocks(const std::function<void(std::size_t first, const std::vector<T>& block)>& each) const;
 
-  static constexpr std::size_t block_bytes = std::size_t{1} << 19; // 512 KiB, = the chunk size of write
+  static constexpr std::size_t block_bytes = std::size_t{1} << 17; // 128 KiB, = the chunk size of write
 };
 
 extern template std::vector<double> Dataset::read<double>() const;
@@ -128,9 +128,17 @@ Dataset::read_blocks<double>(const std::function<void(std::size_t, const std::ve
 extern template std::size_t Dataset::read_blocks<std::uint8_t>(
     const std::function<void(std::size_t, const std::vector<std::uint8_t>&)>&) const;
 
+// How a file's datasets are stored. compressed: chunked with a Fletcher-32 checksum, large ones shuffled and
+// deflated (the files that are kept: beds, traces). plain: contiguous, no filter (a checkpoint: rewritten
+// every few minutes and read at most once, its integrity checked by the seal's digest): no filter
+// pipeline, chunk index or zlib state beside the simulation at the run's memory peak (bench/RESULTS.md,
+// "The rebuild's scratch kept"), and no deflate time. Readers read both alike.
+enum class Storage { compressed, plain };
+
 class Group : public Object {
 public:
   using Object::Object;
+  Storage storage() const { return storage_; } // of the file it is in (File::create), for new datasets
   // Creates a sub-group; with track_order, link_names() lists its members in creation order.
   Group create_group(const std::string& name, bool track_order = false) const;
   Group open_group(const std::string& name) const;
@@ -156,6 +164,9 @@ public:
   template <class T>
   Dataset write_blocks(const std::string& name, std::size_t rows,
                        const std::function<void(std::size_t first, std::vector<T>& block)>& fill) const;
+
+protected:
+  Storage storage_ = Storage::compressed;
 };
 
 extern template std::size_t
@@ -178,7 +189,8 @@ public:
   // it is built, never held whole in memory) with a seal::block_size user block, which HDF5 leaves zero;
   // `name` names it in messages. write_hdf5_atomically creates it at a temporary path, closes it and seals
   // it (seal::seal_file) before it is renamed.
-  static File create(const std::filesystem::path& on_disk, const std::string& name);
+  static File create(const std::filesystem::path& on_disk, const std::string& name,
+                     Storage storage = Storage::compressed);
   // Opens a sealed file read-only. The seal (seal.hpp) is checked with plain file I/O first: a file that is
   // damaged, truncated, not sealed or not HDF5 is refused (Error naming the file and the reason) before the
   // HDF5 library parses any of it.
@@ -210,7 +222,8 @@ seal::Verdict seal_verdict(const std::filesystem::path& path);
 // over `path`. On any exception -- an h5::Error "... (HDF5: ... No space left on device ...)" for a full
 // disk -- the temporary file is removed, `path` is untouched and the exception propagates. All handles
 // opened by `write` must be closed when it returns.
-void write_hdf5_atomically(const std::filesystem::path& path, const std::function<void(h5::File&)>& write);
+void write_hdf5_atomically(const std::filesystem::path& path, const std::function<void(h5::File&)>& write,
+                           h5::Storage storage = h5::Storage::compressed);
 
 // `dosator seal`: a plain HDF5 file at `path` is read object by object (read_every_object), rewritten
 // atomically as a sealed file with the same content (copy_contents) and read back; returns true. A file
