@@ -77,9 +77,11 @@ TEST(WallHistories, GatherMovesEntriesWithTheirParticles) {
 }
 
 // The rebuild's gather into a spare (Simulation keeps one): the same histories per particle as gather() from
-// any spare (empty, or another wall's with more slots and entries), and the spare comes back holding the
-// gathered-from storage, so that two walls and one spare pass storage round without allocating.
-TEST(WallHistories, GatherIntoASpareEqualsGatherAndSwapsTheStorage) {
+// any spare (empty, or another wall's with more slots and entries); the spare comes back holding the
+// gathered-from index and no pools, and the gathered pools have room for what they received (an eighth and
+// 4 entries per pool more), not for the most the wall ever held: a wall that most particles have left
+// keeps small pools.
+TEST(WallHistories, GatherIntoASpareEqualsGatherKeepsTheIndexAndSizesThePools) {
   const auto filled = [](std::size_t slots, std::size_t particles, std::size_t every) {
     WallHistories w;
     w.reset(slots, particles);
@@ -96,10 +98,11 @@ TEST(WallHistories, GatherIntoASpareEqualsGatherAndSwapsTheStorage) {
   WallHistories empty, other = filled(3, 4000, 2);
   for (WallHistories* spare : {&empty, &other}) {
     WallHistories w = filled(2, 2500, 3);
-    const std::size_t bytes_before = w.bytes();
+    const std::size_t index_bytes = 2500 * 2; // 16-bit offsets
     w.gather(order, *spare);
     EXPECT_EQ(spare->size(), 2500u);
-    EXPECT_EQ(spare->bytes(), bytes_before); // the storage gathered from
+    EXPECT_EQ(spare->pool_bytes(), 0u);
+    EXPECT_GE(spare->bytes(), index_bytes);
     ASSERT_EQ(w.size(), expected.size());
     EXPECT_EQ(w.entries(), expected.entries());
     for (std::size_t s = 0; s < 2; ++s) {
@@ -109,6 +112,32 @@ TEST(WallHistories, GatherIntoASpareEqualsGatherAndSwapsTheStorage) {
         ASSERT_TRUE(same(a[i], b[i])) << "slot " << s << ", particle " << i;
     }
   }
+  // 833 entries of 2 histories, then all but 4 removed: gathered, the pools (3 blocks) hold at most
+  // 4 + 3 x 4 entries' room, however large they were.
+  WallHistories w = filled(2, 2500, 3), spare;
+  const std::size_t full = w.pool_bytes();
+  for (std::size_t i = 0; i < 2500; i += 3)
+    if (i % 750 != 0) w.remove(i);
+  ASSERT_EQ(w.entries(), 4u);      // 0, 750, 1500, 2250
+  EXPECT_GE(w.pool_bytes(), full); // removing frees no storage (the free lists grow)
+  w.gather(order, spare);
+  EXPECT_EQ(w.entries(), 4u);
+  EXPECT_LE(w.pool_bytes(), (4 + 3 * 4) * 2 * sizeof(ContactHistory));
+  EXPECT_GT(full, 10 * w.pool_bytes());
+}
+
+// Slots per entry: 1 to max_slots (a pool's 16-bit offsets), else refused.
+TEST(WallHistories, SlotsOutsideOneToMaxAreRefused) {
+  WallHistories w;
+  EXPECT_THROW(w.reset(0, 10), std::invalid_argument);
+  EXPECT_THROW(w.reset(WallHistories::max_slots + 1, 10), std::invalid_argument);
+  w.reset(WallHistories::max_slots, 2 * WallHistories::block);
+  for (std::size_t i = 0; i < WallHistories::block;
+       ++i) // every particle of the first block: the largest offsets
+    w.find_or_add(i)[WallHistories::max_slots - 1] = history(static_cast<double>(i + 1));
+  for (std::size_t i = 0; i < WallHistories::block; ++i)
+    ASSERT_TRUE(same(w.find(i)[WallHistories::max_slots - 1], history(static_cast<double>(i + 1)))) << i;
+  EXPECT_EQ(w.find(WallHistories::block), nullptr);
 }
 
 // From dense: entries only where a history is not zero; an empty dense slot is zero everywhere.

@@ -392,8 +392,11 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
   const bool carried = list.row_start.size() == n + 1;
   const std::size_t kept = carried ? keep_histories_in_place(list, c) : 0;
   grid.wrap(p.position); // periodic coordinates are continuous between builds
-  // Spatial order, x slowest; the sort is stable, so the order is a pure function of the state.
+  // Spatial order, x slowest; the sort is stable, so the order is a pure function of the state. It is
+  // sorted into new_to_old's storage (the previous permutation is not read again): one 4 B per particle
+  // array for both, handed back to new_to_old at the end.
   CellBins& bins = c.sort;
+  bins.order.swap(new_to_old);
   grid.bin(p.position, bins);
   // The positions at build are dead until copy_positions below: their storage is the particles' scratch.
   p.permute(bins.order, list.position_at_build);
@@ -412,7 +415,8 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
   }
   list.history.resize(entries);
   copy_positions(p.position, list.position_at_build);
-  new_to_old.swap(bins.order); // the next rebuild's sort refills new_to_old's previous storage
+  new_to_old.swap(bins.order);
+  std::vector<std::uint32_t>().swap(bins.order); // a caller's first rebuild: bins.order had its own storage
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p, const Box& box,

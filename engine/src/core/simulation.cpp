@@ -156,7 +156,9 @@ void Simulation::find_uniform_pair() {
 
 void Simulation::refresh_wall_masks() {
   const std::size_t n = particles_.size();
-  wall_touching_.assign(walls_.size(), std::vector<std::uint8_t>(n, 0));
+  wall_touching_.resize(walls_.size());
+  for (std::vector<std::uint8_t>& touching : wall_touching_)
+    touching.assign(n, 0); // in place: no n-byte temporary per rebuild
   wall_candidates_.resize(walls_.size());
   for (WallCandidates& c : wall_candidates_)
     c.current = false; // the particles were reordered or replaced: listed again at the next use

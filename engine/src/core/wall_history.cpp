@@ -2,10 +2,15 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 
 namespace dosator {
 
 void WallHistories::reset(std::size_t slots, std::size_t particles) {
+  if (slots < 1 || slots > max_slots)
+    throw std::invalid_argument("WallHistories: " + std::to_string(slots) + " slots per entry (1 to " +
+                                std::to_string(max_slots) + ")");
   slots_ = slots;
   entry_.assign(particles, none);
   pools_.resize((particles + block - 1) / block);
@@ -17,7 +22,7 @@ void WallHistories::reset(std::size_t slots, std::size_t particles) {
 
 std::size_t WallHistories::entries() const {
   return static_cast<std::size_t>(
-      std::count_if(entry_.begin(), entry_.end(), [](std::uint32_t e) { return e != none; }));
+      std::count_if(entry_.begin(), entry_.end(), [](Offset e) { return e != none; }));
 }
 
 ContactHistory* WallHistories::find_or_add(std::size_t i) {
@@ -27,7 +32,7 @@ ContactHistory* WallHistories::find_or_add(std::size_t i) {
     entry_[i] = pool.free.back();
     pool.free.pop_back();
   } else {
-    entry_[i] = static_cast<std::uint32_t>(pool.histories.size());
+    entry_[i] = static_cast<Offset>(pool.histories.size()); // < block * slots_ < none
     pool.histories.resize(pool.histories.size() + slots_);
   }
   return find(i);
@@ -48,10 +53,23 @@ void WallHistories::gather(const std::vector<std::uint32_t>& order) {
 
 void WallHistories::gather(const std::vector<std::uint32_t>& order, WallHistories& out) {
   const std::size_t n = order.size();
-  out.reset(slots_, n);
-  // One output block per iteration: its entries go into its own pool only, in the serial order, so the
-  // pools come out the same for any thread count.
+  out.slots_ = slots_;
+  out.entry_.assign(n, none);
+  out.pools_.resize((n + block - 1) / block);
   const std::size_t blocks = out.pools_.size();
+  // Each output block's entries counted (in parallel), its pool allocated for them on this thread (as the
+  // pools freed below were), then filled: one output block per iteration, its entries in the serial order,
+  // so the pools come out the same for any thread count.
+  std::vector<std::size_t> received(blocks, 0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b)
+    for (std::size_t k = b * block; k < std::min(n, (b + 1) * block); ++k)
+      received[b] += entry_[order[k]] != none ? 1 : 0;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    Pool fresh;
+    fresh.histories.reserve((received[b] + pool_room(received[b])) * slots_);
+    std::swap(out.pools_[b], fresh);
+  }
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks; ++b)
     for (std::size_t k = b * block; k < std::min(n, (b + 1) * block); ++k) {
@@ -59,6 +77,7 @@ void WallHistories::gather(const std::vector<std::uint32_t>& order, WallHistorie
       if (h != nullptr) std::copy_n(h, slots_, out.find_or_add(k));
     }
   std::swap(*this, out);
+  std::vector<Pool>().swap(out.pools_); // the previous pools: the spare keeps the index only
 }
 
 void WallHistories::resize(std::size_t particles) {
@@ -98,9 +117,13 @@ SlotHistories WallHistories::slot(std::size_t s) const {
 }
 
 std::size_t WallHistories::bytes() const {
-  std::size_t b = entry_.capacity() * sizeof(std::uint32_t) + pools_.capacity() * sizeof(Pool);
+  return entry_.capacity() * sizeof(Offset) + pools_.capacity() * sizeof(Pool) + pool_bytes();
+}
+
+std::size_t WallHistories::pool_bytes() const {
+  std::size_t b = 0;
   for (const Pool& p : pools_)
-    b += p.histories.capacity() * sizeof(ContactHistory) + p.free.capacity() * sizeof(std::uint32_t);
+    b += p.histories.capacity() * sizeof(ContactHistory) + p.free.capacity() * sizeof(Offset);
   return b;
 }
 

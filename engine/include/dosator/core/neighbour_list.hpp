@@ -48,9 +48,9 @@ struct NeighbourList {
 // (rebuild_neighbour_list): the records with a history are moved to the array's front, then each to its
 // entry in the new list, so no second array of histories is held (bench/RESULTS.md, "The carry in place").
 // About 18 B per particle instead of the 94 B of a copy of the carried pairs. It also keeps the spatial
-// sort's arrays (4 B per particle and per cell), so that a rebuild allocates nothing once the sizes have
-// settled: arrays allocated afresh at every rebuild left glibc's heap with resident holes twice their size
-// (bench/RESULTS.md, "The rebuild's scratch kept").
+// sort's arrays (4 B per cell; the order is sorted into the caller's new_to_old), so that a rebuild allocates
+// nothing once the sizes have settled: arrays allocated afresh at every rebuild left glibc's heap with
+// resident holes twice their size (bench/RESULTS.md, "The rebuild's scratch kept").
 struct ListCarry {
   std::vector<std::uint32_t> row_start; // kept records of old row i: [row_start[i], row_start[i + 1])
   std::vector<std::uint32_t> target;    // per kept record: its old partner, then its new entry (or none)
@@ -59,7 +59,7 @@ struct ListCarry {
   // Kept records whose new entry lies before them (e.g. a particle wrapped across the periodic x ends);
   // after a rebuild, those of that rebuild.
   std::vector<std::pair<std::uint32_t, PackedHistory>> backward;
-  CellBins sort; // CellGrid::bin's arrays; its order holds the previous rebuild's new_to_old storage
+  CellBins sort; // CellGrid::bin's arrays; its order is new_to_old's storage, lent during the sort
 };
 
 // The storage a list array of n entries gets when it must grow (rebuild_neighbour_list, read_state): room to

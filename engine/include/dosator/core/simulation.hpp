@@ -167,7 +167,7 @@ private:
   ListCarry list_carry_; // the rebuild's index arrays for the carried histories (rebuild_neighbour_list)
   std::vector<std::unique_ptr<Wall>> walls_;
   std::vector<WallHistories> wall_history_; // [wall]: only particles touching the wall hold an entry
-  WallHistories wall_history_spare_;        // the rebuild's gather refills it, then swaps (gather)
+  WallHistories wall_history_spare_;        // the rebuild's gather refills its index, then swaps (gather)
   std::vector<std::size_t> wall_slot_base_;
   // [wall][particle] bit s set while slot s holds (possibly non-zero) history: lets the wall loop skip
   // far particles without touching their history; a particle holds a wall_history_ entry while its mask is

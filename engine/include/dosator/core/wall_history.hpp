@@ -6,6 +6,8 @@
 // Entries live in pools per block of `block` particles, the blocks of Simulation's wall loop: one thread
 // owns a block, so the parallel loop adds and frees entries without locks. The values are exactly those of
 // the dense form (an absent entry reads as zero), so the results do not depend on the storage.
+// An entry's offset in its pool is held in 16 bits (2 B per particle and wall instead of 4): a pool holds at
+// most one entry of at most max_slots histories for each of its block's particles.
 #pragma once
 #include "dosator/contact/kinematics.hpp"
 #include "dosator/core/slot_histories.hpp"
@@ -18,8 +20,10 @@ namespace dosator {
 class WallHistories {
 public:
   static constexpr std::size_t block = 1024; // particles per pool
+  static constexpr std::size_t max_slots = 63; // block * max_slots offsets fit below `none` (16 bits)
 
-  // `slots` histories per entry, `particles` particles, no entries (the storage kept where it suffices).
+  // `slots` histories per entry (1 to max_slots, else std::invalid_argument), `particles` particles, no
+  // entries (the storage kept where it suffices).
   void reset(std::size_t slots, std::size_t particles);
   // To `particles` particles, keeping the entries of the first ones (new particles hold none).
   void resize(std::size_t particles);
@@ -42,9 +46,12 @@ public:
 
   // Particle k afterwards is particle order[k] before (a permutation, or a compaction with fewer).
   void gather(const std::vector<std::uint32_t>& order);
-  // The same, gathered into `spare`'s storage (refilled in place), which then holds this one's previous
-  // storage: a caller that gathers at every rebuild keeps one spare and allocates nothing once the sizes
-  // have settled (bench/RESULTS.md, "The rebuild's scratch kept"). The same entries and pools as gather().
+  // The same, the index gathered into `spare`'s (refilled in place), which then holds this one's previous
+  // index and no pools: a caller that gathers at every rebuild keeps one spare, so the 2 B per particle
+  // index is not allocated anew each time (bench/RESULTS.md, "The rebuild's scratch kept"). The gathered
+  // pools are allocated for the entries they receive, with room (pool_room), and the previous ones freed:
+  // kept, two sets of pools would each keep the most the tube ever touched (bench/RESULTS.md, "Wall
+  // histories in 16 bits"). The same entries and pools as gather().
   void gather(const std::vector<std::uint32_t>& order, WallHistories& spare);
   // From a state's slots, after reset(): slots[s] = slot s of every particle for s < slots(), each of
   // size() particles or empty (zero for every particle); entries for the particles with a non-zero history
@@ -52,15 +59,21 @@ public:
   void assign(const SlotHistories* slots);
   SlotHistories slot(std::size_t s) const; // slot s of every particle
   std::size_t bytes() const;               // capacities
+  std::size_t pool_bytes() const;          // the pools' capacities (histories and free lists)
 
 private:
-  static constexpr std::uint32_t none = UINT32_MAX;
+  using Offset = std::uint16_t;
+  static constexpr Offset none = UINT16_MAX;
+  static_assert(block * max_slots < none, "a pool's offsets must fit below none");
   struct Pool {
     std::vector<ContactHistory> histories; // entries of slots_ histories each
-    std::vector<std::uint32_t> free;       // offsets of freed entries, reused first
+    std::vector<Offset> free;              // offsets of freed entries, reused first
   };
+  // Entries a gathered pool has room for beyond those it receives: the wall loop adds a few per step as
+  // particles reach the wall, and a rebuild every ~100 steps sizes the pools again.
+  static std::size_t pool_room(std::size_t entries) { return entries / 8 + 4; }
   std::size_t slots_ = 0;
-  std::vector<std::uint32_t> entry_; // [particle] offset in its block's pool, or none
+  std::vector<Offset> entry_;        // [particle] offset in its block's pool, or none
   std::vector<Pool> pools_;          // [block]
 };
 
