@@ -416,7 +416,9 @@ void rebuild_neighbour_list(Particles& p, const Box& box, double skin, Neighbour
   list.history.resize(entries);
   copy_positions(p.position, list.position_at_build);
   new_to_old.swap(bins.order);
-  std::vector<std::uint32_t>().swap(bins.order); // a caller's first rebuild: bins.order had its own storage
+  // bins.order now holds what it held before the sort: nothing, unless the carry came with an order array of
+  // its own; freed, so that one permutation array is kept.
+  std::vector<std::uint32_t>().swap(bins.order);
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p, const Box& box,

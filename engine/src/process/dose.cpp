@@ -408,6 +408,10 @@ DoseOutcome DoseRun::run() {
     }
     report_progress(k, total_steps, end_time, now);
   }
+  // No step follows: the rebuild's arrays and glibc's free pages handed back before the trace's HDF5
+  // buffers are taken, as before a checkpoint (bench/RESULTS.md, "Wall histories in 16 bits").
+  sim_.release_rebuild_scratch();
+  h5::release_free_memory();
   return finish(outcome);
 }
 
